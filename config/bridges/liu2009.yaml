@@ -1,0 +1,1 @@
+../../src/trainbridge/data/liu2009_bridge.yaml

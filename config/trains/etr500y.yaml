@@ -1,0 +1,1 @@
+../../src/trainbridge/data/etr500y.yaml

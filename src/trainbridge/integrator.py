@@ -1,0 +1,313 @@
+"""Newmark integration of the coupled bridge-vehicle system; the hot loop lives here only.
+
+Unknowns: bridge modal coordinates q (n modes) and unit DOFs z. Wheelset w at
+x_w = v t - offset_w follows the bridge, V_w = phi(x_w) . q, with moving-contact terms
+
+    V_w'  = phi . q' + v phi' . q,
+    V_w'' = phi . q'' + 2 v phi' . q' + v^2 phi'' . q,
+
+(dropped when ``convective`` is False: V_w' = phi . q', V_w'' = phi . q''). Substituting
+eq. (9) into eq. (2) and the units' equations gives, per wheelset on the span,
+
+  bridge: M += m_w phi phi^T;  C += 2 v m_w phi phi'^T + c_w phi phi^T;
+          K += v^2 m_w phi phi''^T + k_w phi phi^T + v c_w phi phi'^T;
+          coupling to z: C_bz = -c_w phi l^T, K_bz = -k_w phi l^T;  load F_G phi;
+  unit:   C_zb = -c_w l phi^T,  K_zb = -k_w l phi^T - v c_w l phi'^T.
+
+Each step solves the Newmark effective system (beta, gamma) by condensing the unit DOFs
+onto q (Schur complement): unit blocks are constant and inverted once; only the units with a
+wheelset on the span couple, so the condensed system is n x n.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from trainbridge.loadmodels import CouplingSystem
+
+
+@dataclass(frozen=True)
+class NewmarkResult:
+    """Time histories at the output points (downward positive, SI units)."""
+
+    time: np.ndarray  # (n_t,) s
+    displacement: np.ndarray  # (n_t, n_out) m
+    acceleration: np.ndarray  # (n_t, n_out) m s-2
+    contact_force: np.ndarray | None  # (n_t, n_w) N, wheel on rail or bridge, downward
+    unit_displacement: np.ndarray | None  # (n_t, n_z) m
+
+
+@numba.njit(cache=True)
+def _solve(a, b):
+    """Solve a x = b for small dense a (partial pivoting); a and b are overwritten."""
+    n = b.size
+    for k in range(n):
+        p = k
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > abs(a[p, k]):
+                p = i
+        if p != k:
+            for j in range(n):
+                a[k, j], a[p, j] = a[p, j], a[k, j]
+            b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, n):
+            f = a[i, k] / a[k, k]
+            for j in range(k, n):
+                a[i, j] -= f * a[k, j]
+            b[i] -= f * b[k]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= a[i, j] * x[j]
+        x[i] = s / a[i, i]
+    return x
+
+
+@numba.njit(cache=True)
+def _newmark_kernel(
+    dt, n_steps, speed, length, amp, omega, zeta, phi_out,
+    offset, load, mw, kw, cw, unit, lever, um, uc, uinv,
+    beta, gam, convective, record_forces, record_units,
+):  # fmt: skip
+    n = omega.size
+    n_u, n_d = uinv.shape[0], uinv.shape[1]
+    n_w = offset.size
+    n_out = phi_out.shape[0]
+    a0 = 1.0 / (beta * dt * dt)
+    a1 = gam / (beta * dt)
+    a2 = 1.0 / (beta * dt)
+    a3 = 1.0 / (2.0 * beta) - 1.0
+    a4 = gam / beta - 1.0
+    a5 = dt * (gam / (2.0 * beta) - 1.0)
+    vc = speed if convective else 0.0
+    wave = np.arange(1, n + 1) * np.pi / length
+    c_modal = 2.0 * zeta * omega
+    k_modal = omega * omega
+
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    qdd = np.zeros(n)
+    z = np.zeros((n_u, n_d))
+    zd = np.zeros((n_u, n_d))
+    zdd = np.zeros((n_u, n_d))
+
+    u_out = np.zeros((n_steps + 1, n_out))
+    a_out = np.zeros((n_steps + 1, n_out))
+    f_out = np.zeros((n_steps + 1 if record_forces else 1, n_w))
+    z_out = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
+    if record_forces:
+        f_out[0, :] = load
+
+    pq = np.empty(n)
+    pc = np.empty(n)
+    pz = np.empty((n_u, n_d))
+    pcz = np.empty((n_u, n_d))
+    s_mat = np.empty((n, n))
+    rb = np.empty(n)
+    rz = np.empty((n_u, n_d))
+    avb = np.zeros((n_u, n_d, n))
+    abv = np.zeros((n_u, n, n_d))
+    active = np.zeros(n_u, dtype=np.bool_)
+    phi = np.empty(n)
+    dphi = np.empty(n)
+    ddphi = np.empty(n)
+
+    for step in range(n_steps):
+        t1 = (step + 1) * dt
+        for i in range(n):
+            pq[i] = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
+            pc[i] = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
+        for u in range(n_u):
+            for d in range(n_d):
+                pz[u, d] = a0 * z[u, d] + a2 * zd[u, d] + a3 * zdd[u, d]
+                pcz[u, d] = a1 * z[u, d] + a4 * zd[u, d] + a5 * zdd[u, d]
+            for d in range(n_d):
+                s = 0.0
+                for e in range(n_d):
+                    s += um[u, d, e] * pz[u, e] + uc[u, d, e] * pcz[u, e]
+                rz[u, d] = s
+            if active[u]:
+                avb[u, :, :] = 0.0
+                abv[u, :, :] = 0.0
+                active[u] = False
+        for i in range(n):
+            for j in range(n):
+                s_mat[i, j] = 0.0
+            s_mat[i, i] = k_modal[i] + a0 + a1 * c_modal[i]
+            rb[i] = pq[i] + c_modal[i] * pc[i]
+
+        for w in range(n_w):
+            x = speed * t1 - offset[w]
+            if x < 0.0 or x > length:
+                continue
+            for i in range(n):
+                sn = np.sin(wave[i] * x)
+                phi[i] = amp * sn
+                dphi[i] = amp * wave[i] * np.cos(wave[i] * x)
+                ddphi[i] = -amp * wave[i] * wave[i] * sn
+            phi_pq = 0.0
+            phi_pc = 0.0
+            dphi_pc = 0.0
+            for i in range(n):
+                phi_pq += phi[i] * pq[i]
+                phi_pc += phi[i] * pc[i]
+                dphi_pc += dphi[i] * pc[i]
+            m, k, c = mw[w], kw[w], cw[w]
+            for i in range(n):
+                rb[i] += load[w] * phi[i]
+                rb[i] += m * phi[i] * (phi_pq + 2.0 * vc * dphi_pc) + c * phi[i] * phi_pc
+                for j in range(n):
+                    s_mat[i, j] += phi[i] * (
+                        (a0 * m + a1 * c + k) * phi[j]
+                        + (2.0 * a1 * vc * m + vc * c) * dphi[j]
+                        + vc * vc * m * ddphi[j]
+                    )
+            u = unit[w]
+            if u < 0:
+                continue
+            active[u] = True
+            l_pcz = 0.0
+            for d in range(n_d):
+                l_pcz += lever[w, d] * pcz[u, d]
+            kc = k + a1 * c
+            for i in range(n):
+                rb[i] -= c * phi[i] * l_pcz
+            for d in range(n_d):
+                ld = lever[w, d]
+                if ld == 0.0:
+                    continue
+                rz[u, d] -= c * ld * phi_pc
+                for i in range(n):
+                    avb[u, d, i] -= ld * (kc * phi[i] + vc * c * dphi[i])
+                    abv[u, i, d] -= kc * phi[i] * ld
+
+        # condense the active units onto q: S -= A_bz A_zz^-1 A_zb, r -= A_bz A_zz^-1 r_z
+        for u in range(n_u):
+            if not active[u]:
+                continue
+            for d in range(n_d):
+                y = 0.0
+                for e in range(n_d):
+                    y += uinv[u, d, e] * rz[u, e]
+                for i in range(n):
+                    rb[i] -= abv[u, i, d] * y
+                for j in range(n):
+                    yj = 0.0
+                    for e in range(n_d):
+                        yj += uinv[u, d, e] * avb[u, e, j]
+                    for i in range(n):
+                        s_mat[i, j] -= abv[u, i, d] * yj
+        q1 = _solve(s_mat, rb)
+
+        for i in range(n):
+            acc = a0 * (q1[i] - q[i]) - a2 * qd[i] - a3 * qdd[i]
+            qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc)
+            qdd[i] = acc
+            q[i] = q1[i]
+        for u in range(n_u):
+            for d in range(n_d):
+                r = rz[u, d]
+                if active[u]:
+                    for i in range(n):
+                        r -= avb[u, d, i] * q[i]
+                rz[u, d] = r
+            for d in range(n_d):
+                z1 = 0.0
+                for e in range(n_d):
+                    z1 += uinv[u, d, e] * rz[u, e]
+                acc = a0 * (z1 - z[u, d]) - a2 * zd[u, d] - a3 * zdd[u, d]
+                zd[u, d] += dt * ((1.0 - gam) * zdd[u, d] + gam * acc)
+                zdd[u, d] = acc
+                z[u, d] = z1
+
+        for o in range(n_out):
+            su = 0.0
+            sa = 0.0
+            for i in range(n):
+                su += phi_out[o, i] * q[i]
+                sa += phi_out[o, i] * qdd[i]
+            u_out[step + 1, o] = su
+            a_out[step + 1, o] = sa
+        if record_units:
+            for u in range(n_u):
+                for d in range(n_d):
+                    z_out[step + 1, u * n_d + d] = z[u, d]
+        if record_forces:
+            for w in range(n_w):
+                x = speed * t1 - offset[w]
+                vw = 0.0
+                vwd = 0.0
+                vwdd = 0.0
+                if 0.0 <= x <= length:
+                    for i in range(n):
+                        sn = np.sin(wave[i] * x)
+                        cs = np.cos(wave[i] * x)
+                        ph = amp * sn
+                        dph = amp * wave[i] * cs
+                        vw += ph * q[i]
+                        vwd += ph * qd[i] + vc * dph * q[i]
+                        vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] - vc * vc * wave[i] * wave[i] * ph * q[i]
+                f = load[w] - mw[w] * vwdd
+                u = unit[w]
+                if u >= 0:
+                    lz = 0.0
+                    lzd = 0.0
+                    for d in range(n_d):
+                        lz += lever[w, d] * z[u, d]
+                        lzd += lever[w, d] * zd[u, d]
+                    f += kw[w] * (lz - vw) + cw[w] * (lzd - vwd)
+                f_out[step + 1, w] = f
+    return u_out, a_out, f_out, z_out
+
+
+def newmark(
+    system: CouplingSystem,
+    *,
+    omega: np.ndarray,
+    zeta: float,
+    length: float,
+    modal_amplitude: float,
+    phi_out: np.ndarray,
+    speed: float,
+    dt: float,
+    n_steps: int,
+    convective: bool = True,
+    beta: float = 0.25,
+    gamma: float = 0.5,
+    record_forces: bool = False,
+    record_units: bool = False,
+) -> NewmarkResult:
+    """Integrate one passage from t = 0 (first axle at x = 0) over n_steps steps of dt (s).
+
+    omega: circular frequencies (rad/s) of the sine modes of a simply supported span of
+    `length` (m) with amplitude `modal_amplitude`; phi_out: (n_out, n) mode values at the
+    output points; speed in m/s. Bridge and vehicles start at rest in static equilibrium.
+    """
+    eff = system.unit_stiffness + (gamma / (beta * dt)) * system.unit_damping
+    eff = eff + system.unit_mass / (beta * dt * dt)
+    uinv = np.linalg.inv(eff) if eff.shape[0] else np.zeros_like(eff)
+    u, a, f, z = _newmark_kernel(
+        float(dt), int(n_steps), float(speed), float(length), float(modal_amplitude),
+        np.ascontiguousarray(omega, dtype=float), float(zeta),
+        np.ascontiguousarray(np.atleast_2d(phi_out), dtype=float),
+        system.axle_offset.astype(float), system.axle_load.astype(float),
+        system.wheel_mass.astype(float), system.wheel_stiffness.astype(float),
+        system.wheel_damping.astype(float), system.wheel_unit.astype(np.int64),
+        np.ascontiguousarray(system.wheel_lever, dtype=float),
+        np.ascontiguousarray(system.unit_mass, dtype=float),
+        np.ascontiguousarray(system.unit_damping, dtype=float),
+        np.ascontiguousarray(uinv, dtype=float),
+        float(beta), float(gamma), bool(convective), bool(record_forces), bool(record_units),
+    )  # fmt: skip
+    time = np.arange(n_steps + 1) * dt
+    return NewmarkResult(
+        time=time,
+        displacement=u,
+        acceleration=a,
+        contact_force=f if record_forces else None,
+        unit_displacement=z if record_units else None,
+    )

@@ -1,0 +1,119 @@
+"""NetCDF I/O: the Dataset schema of one simulation, written atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import xarray as xr
+
+from trainbridge import postprocess
+from trainbridge.version import __version__
+
+if TYPE_CHECKING:
+    from trainbridge.integrator import NewmarkResult
+    from trainbridge.loadmodels import CouplingSystem
+    from trainbridge.simulate import Case, SimulationParameters
+
+#: Compression of time histories; shuffle + zlib keeps a passage to a few hundred kB.
+ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
+
+
+def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
+    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name, **extra})
+
+
+def to_dataset(
+    *,
+    params: SimulationParameters,
+    case: Case,
+    system: CouplingSystem,
+    result: NewmarkResult,
+    u_mid: np.ndarray,
+    a_mid: np.ndarray,
+    a_filtered: np.ndarray,
+    u_static: float,
+) -> xr.Dataset:
+    """The simulation's Dataset (CF-style units and long_name on every variable)."""
+    b, t = case.bridge, case.train
+    down = {"positive": "down"}
+    data = {
+        "u_mid": _var("time", u_mid, "m", "mid-span vertical displacement", **down),
+        "a_mid": _var("time", a_mid, "m s-2", "mid-span vertical acceleration, unfiltered",
+                      **down),
+        "a_mid_filtered": _var(
+            "time", a_filtered, "m s-2",
+            f"mid-span vertical acceleration, low-pass {b.cutoff_frequency:g} Hz", **down,
+            filter=f"Butterworth order {postprocess.FILTER_ORDER}, zero phase (sosfiltfilt)",
+        ),
+        "axle_offset": _var("axle", system.axle_offset, "m", "axle distance behind first axle"),
+        "axle_load": _var("axle", system.axle_load, "N", "static axle load F_G"),
+        "daf_u": _var((), postprocess.daf(u_mid, u_static), "1",
+                      "dynamic amplification factor of mid-span displacement"),
+        "u_static": _var((), u_static, "m", "maximum static mid-span displacement", **down),
+        "a_max": _var((), postprocess.a_max(a_filtered), "m s-2",
+                      "maximum absolute filtered mid-span acceleration"),
+        "speed": _var((), case.speed, "m s-1", "train speed"),
+        "alpha": _var((), case.speed / t.critical_speed(b), "1", "speed parameter v/(f_b d)"),
+        "kappa": _var((), t.kappa(b), "1", "frequency ratio f_vb/f_b"),
+        "gamma": _var((), t.gamma(b), "1", "mass ratio M_v/M_b"),
+        "f_b": _var((), b.f1, "Hz", "fundamental bridge frequency"),
+    }  # fmt: skip
+    if result.contact_force is not None:
+        data["contact_force"] = _var(("time", "axle"), result.contact_force, "N",
+                                     "wheel-rail contact force", **down)  # fmt: skip
+    if result.unit_displacement is not None:
+        data["vehicle_displacement"] = _var(
+            ("time", "vehicle_dof"), result.unit_displacement, "m",
+            "vehicle displacement from static equilibrium", **down,
+        )  # fmt: skip
+    coords = {
+        "time": _var("time", result.time, "s", "time since the first axle entered the span"),
+        "axle": _var("axle", np.arange(1, system.axle_offset.size + 1), "1", "axle number"),
+    }
+    if result.unit_displacement is not None:
+        coords["vehicle_dof"] = ("vehicle_dof", list(system.dof_names))
+    attrs = {
+        "title": f"{params.model} passage of {t.name} over {b.name}",
+        "Conventions": "CF-1.10",
+        "source": f"trainbridge {__version__}",
+        "trainbridge_version": __version__,
+        "model": params.model,
+        "train": t.name,
+        "bridge": b.name,
+        "bridge_length": b.length,
+        "bridge_mass_per_length": b.mass_per_length,
+        "bridge_bending_stiffness": b.bending_stiffness,
+        "bridge_damping_ratio": b.damping_ratio,
+        "n_modes": case.n_modes,
+        "dt": params.dt,
+        "cutoff_frequency": b.cutoff_frequency,
+        "newmark_beta": 0.25,
+        "newmark_gamma": 0.5,
+        **case.scale,
+        **params.attrs(),
+        "references": "Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib. 325, 240-251",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write `ds` to `path` atomically: a temporary file in the same folder, then rename.
+
+    A crash leaves either the old file or none, never a half-written one.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    encoding = {name: dict(ENCODING) for name, var in ds.data_vars.items() if var.ndim > 0}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

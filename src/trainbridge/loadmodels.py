@@ -1,0 +1,133 @@
+"""Load models: the train as moving forces or as vehicles coupled through the wheelsets.
+
+Every model is reduced to one `CouplingSystem`: wheelsets (one per axle) and vehicle *units*,
+small constant mass-spring-damper systems with `n_unit_dofs` degrees of freedom measured
+downward from static equilibrium. Wheelset w follows the bridge on the span and a rigid track
+off it, and is tied to its unit by a primary spring k_w and damper c_w acting on the unit
+displacement lever_w . z_u. Its force on the bridge (eq. 9) is
+
+    F_w = F_G,w - M_w V_w'' + k_w (lever_w . z_u - V_w) + c_w (lever_w . z_u' - V_w').
+
+Models (REPRODUCTION-NOTES 6):
+- ``moving``: F_w = F_G,w; no wheelset inertia, no units.
+- ``a``: one unit per bogie, 1 DOF (bogie bounce), car body fixed; frequency = eq. (11).
+- ``b``: one unit per bogie, 2 DOF: bogie M1 and half the car body M2/2 over Kvv, Cvv.
+- ``c``: one unit per car, 3 DOF [front bogie, car body, rear bogie], eqs. (5)-(8).
+The car-body weight is always part of F_G; the units carry only the dynamic part.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from trainbridge.errors import InputError
+from trainbridge.train import Train, VehicleType
+
+MODELS = ("moving", "a", "b", "c")
+MODEL_LABELS = {
+    "moving": "moving load",
+    "a": "vehicle model a (1 DOF per bogie)",
+    "b": "vehicle model b (2 DOF per bogie)",
+    "c": "vehicle model c (3 DOF per car)",
+}
+
+
+@dataclass(frozen=True)
+class CouplingSystem:
+    """Arrays the integrator needs; n_w wheelsets, n_u units of n_d DOFs each (SI units)."""
+
+    axle_offset: np.ndarray  # (n_w,) m behind the first axle
+    axle_load: np.ndarray  # (n_w,) N, static F_G
+    wheel_mass: np.ndarray  # (n_w,) kg, M_w
+    wheel_stiffness: np.ndarray  # (n_w,) N/m, primary k_w
+    wheel_damping: np.ndarray  # (n_w,) N s/m, primary c_w
+    wheel_unit: np.ndarray  # (n_w,) int, unit index, -1 for none
+    wheel_lever: np.ndarray  # (n_w, n_d) unit displacement seen by the primary spring
+    unit_mass: np.ndarray  # (n_u, n_d, n_d) kg
+    unit_damping: np.ndarray  # (n_u, n_d, n_d) N s/m, primary dampers included
+    unit_stiffness: np.ndarray  # (n_u, n_d, n_d) N/m, primary springs included
+    dof_names: tuple[str, ...] = ()
+
+    @property
+    def n_unit_dofs(self) -> int:
+        return int(self.wheel_lever.shape[1])
+
+
+def _unit_matrices(model: str, v: VehicleType) -> list[tuple[np.ndarray, ...]]:
+    """(M, C, K, levers of the four wheelsets) of the units of one vehicle."""
+    m1, m2 = v.bogie_mass, v.car_body_mass
+    kv, cv, kvv, cvv = (
+        v.primary_stiffness,
+        v.primary_damping,
+        v.secondary_stiffness,
+        v.secondary_damping,
+    )
+    if model == "a":
+        mat = np.array([[1.0]])
+        lever = np.array([1.0])
+        one = (m1 * mat, (2 * cv + cvv) * mat, (2 * kv + kvv) * mat, [lever, lever])
+        return [one, one]
+    if model == "b":
+
+        def two(p, s):
+            return np.array([[2 * p + s, -s], [-s, s]])
+
+        lever = np.array([1.0, 0.0])
+        one = (np.diag([m1, m2 / 2]), two(cv, cvv), two(kv, kvv), [lever, lever])
+        return [one, one]
+    if model == "c":
+
+        def three(p, s):  # eq. (6); the damping matrix has the same form
+            return np.array([[2 * p + s, -s, 0.0], [-s, 2 * s, -s], [0.0, -s, 2 * p + s]])
+
+        front, rear = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
+        return [(np.diag([m1, m2, m1]), three(cv, cvv), three(kv, kvv), [front, front, rear, rear])]
+    raise InputError(f"unknown load model '{model}' (accepted: {', '.join(MODELS)})")
+
+
+def assemble(model: str, train: Train) -> CouplingSystem:
+    """The coupling system of `train` under load model `model` (one of MODELS)."""
+    if model not in MODELS:
+        raise InputError(f"unknown load model '{model}' (accepted: {', '.join(MODELS)})")
+    offsets, loads = train.axle_offsets, train.axle_loads
+    n_w = offsets.size
+    if model == "moving":
+        zeros = np.zeros(n_w)
+        return CouplingSystem(
+            offsets, loads, zeros, zeros, zeros,
+            np.full(n_w, -1, dtype=np.int64), np.zeros((n_w, 1)),
+            np.zeros((0, 1, 1)), np.zeros((0, 1, 1)), np.zeros((0, 1, 1)),
+        )  # fmt: skip
+    masses, damping, stiffness, levers, units = [], [], [], [], []
+    wheel_m, wheel_k, wheel_c, names = [], [], [], []
+    dof_labels = {"a": ["bogie"], "b": ["bogie", "half_body"], "c": ["bogie1", "body", "bogie2"]}
+    for i, vehicle in enumerate(train.sequence):
+        unit_list = _unit_matrices(model, vehicle)
+        per_unit = 4 // len(unit_list)
+        for j, (m, c, k, lev) in enumerate(unit_list):
+            u = len(masses)
+            masses.append(m)
+            damping.append(c)
+            stiffness.append(k)
+            levers.extend(lev)
+            units.extend([u] * per_unit)
+            names.extend(f"car{i + 1}_{'' if model == 'c' else f'unit{j + 1}_'}{d}"
+                         for d in dof_labels[model])  # fmt: skip
+        wheel_m.extend([vehicle.wheelset_mass] * 4)
+        wheel_k.extend([vehicle.primary_stiffness] * 4)
+        wheel_c.extend([vehicle.primary_damping] * 4)
+    return CouplingSystem(
+        axle_offset=offsets,
+        axle_load=loads,
+        wheel_mass=np.array(wheel_m),
+        wheel_stiffness=np.array(wheel_k),
+        wheel_damping=np.array(wheel_c),
+        wheel_unit=np.array(units, dtype=np.int64),
+        wheel_lever=np.array(levers),
+        unit_mass=np.array(masses),
+        unit_damping=np.array(damping),
+        unit_stiffness=np.array(stiffness),
+        dof_names=tuple(names),
+    )

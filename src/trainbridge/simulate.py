@@ -1,0 +1,190 @@
+"""One passage of a train over the bridge: parameters -> load model -> Newmark -> Dataset."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from trainbridge import postprocess
+from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+from trainbridge.errors import InputError
+from trainbridge.integrator import newmark
+from trainbridge.io import to_dataset
+from trainbridge.loadmodels import MODELS, assemble
+from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+
+#: Default time step (s): 1/1000 s resolves the 36 Hz third mode with ~28 steps a period.
+DEFAULT_DT = 1.0e-3
+#: Default free-vibration time after the last axle has left the span (s).
+DEFAULT_FREE_TIME = 1.0
+
+
+@dataclass(frozen=True)
+class SimulationParameters:
+    """Every input of one simulation; SI units except speed_kmh (km/h).
+
+    Give the speed as `speed_kmh` or as `alpha` = v / (f_b d) (eq. 12), not both.
+    kappa, gamma: target frequency and mass ratios (None keeps the train's own);
+    ei_factor: EI multiplier, the suspension follows so kappa and gamma stay (section 3.4);
+    zeta: bridge modal damping (None keeps the bridge file's); n_modes: None for every mode
+    up to max(30 Hz, 1.5 f1), at least 3; keep_damping_ratio: when suspension stiffness or
+    masses are scaled, scale the dampers by sqrt(k-factor x m-factor) so the suspension
+    damping ratios stay (False: dampers unchanged).
+    """
+
+    model: str
+    speed_kmh: float | None = None
+    alpha: float | None = None
+    kappa: float | None = None
+    gamma: float | None = None
+    ei_factor: float = 1.0
+    zeta: float | None = None
+    n_modes: int | None = None
+    dt: float = DEFAULT_DT
+    free_time: float = DEFAULT_FREE_TIME
+    convective: bool = True
+    keep_damping_ratio: bool = True
+    contact_forces: bool = False
+    vehicle_dofs: bool = False
+
+    def __post_init__(self) -> None:
+        if self.model not in MODELS:
+            raise InputError(f"'model' must be one of {', '.join(MODELS)}; got '{self.model}'")
+        if (self.speed_kmh is None) == (self.alpha is None):
+            raise InputError("give exactly one of 'speed_kmh' (km/h) and 'alpha' (-)")
+        for name in ("speed_kmh", "alpha", "kappa", "gamma", "ei_factor", "dt"):
+            value = getattr(self, name)
+            if value is not None and not (_is_number(value) and value > 0):
+                raise InputError(f"'{name}' must be a number > 0, got {value!r}")
+        if self.zeta is not None and not (_is_number(self.zeta) and 0 <= self.zeta < 1):
+            raise InputError(f"'zeta' must be in [0, 1), got {self.zeta!r}")
+        if not (_is_number(self.free_time) and self.free_time >= 0):
+            raise InputError(f"'free_time' must be a number >= 0 (s), got {self.free_time!r}")
+        if self.n_modes is not None and (
+            isinstance(self.n_modes, bool) or not isinstance(self.n_modes, int) or self.n_modes < 1
+        ):
+            raise InputError(f"'n_modes' must be an integer >= 1, got {self.n_modes!r}")
+
+    def attrs(self) -> dict[str, str | float | int]:
+        """The parameters as NetCDF attributes (None -> 'default', bool -> int)."""
+        out: dict[str, str | float | int] = {}
+        for key, value in dataclasses.asdict(self).items():
+            if value is None:
+                value = "default"
+            elif isinstance(value, bool):
+                value = int(value)
+            out[f"param_{key}"] = value
+        return out
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+@dataclass(frozen=True)
+class Case:
+    """The resolved bridge, train and speed of one simulation."""
+
+    bridge: Bridge
+    train: Train
+    speed: float  # m/s
+    n_modes: int
+    scale: dict[str, float]
+
+
+def resolve(
+    params: SimulationParameters,
+    train: Train | str | Path | None = None,
+    bridge: Bridge | str | Path | None = None,
+) -> Case:
+    """Apply the parameter handles of sections 3.1-3.5 to the reference bridge and train."""
+    base_bridge = bridge if isinstance(bridge, Bridge) else Bridge.from_file(
+        bridge or DEFAULT_BRIDGE_FILE
+    )
+    base_train = train if isinstance(train, Train) else Train.from_file(
+        train or DEFAULT_TRAIN_FILE
+    )
+    new_bridge = base_bridge.with_ei_factor(params.ei_factor)
+    if params.zeta is not None:
+        new_bridge = new_bridge.with_damping_ratio(params.zeta)
+    kappa_target = params.kappa if params.kappa is not None else base_train.kappa(base_bridge)
+    m_factor = 1.0 if params.gamma is None else params.gamma / base_train.gamma(new_bridge)
+    k_factor = m_factor * (kappa_target / base_train.kappa(new_bridge)) ** 2
+    c_factor = math.sqrt(k_factor * m_factor) if params.keep_damping_ratio else 1.0
+    new_train = base_train.scaled(mass=m_factor, stiffness=k_factor, damping=c_factor)
+    if params.alpha is not None:
+        speed = params.alpha * new_train.critical_speed(new_bridge)
+    else:
+        speed = params.speed_kmh / 3.6
+    n_modes = params.n_modes or new_bridge.default_n_modes()
+    fs_needed = 2.0 * new_bridge.cutoff_frequency
+    if 1.0 / params.dt <= fs_needed:
+        raise InputError(
+            f"'dt' = {params.dt:g} s is too coarse: the {new_bridge.cutoff_frequency:g} Hz "
+            f"filter needs dt < {1 / fs_needed:g} s"
+        )
+    scale = {"mass_factor": m_factor, "stiffness_factor": k_factor, "damping_factor": c_factor}
+    return Case(new_bridge, new_train, speed, n_modes, scale)
+
+
+def simulate(
+    model: str,
+    *,
+    train: Train | str | Path | None = None,
+    bridge: Bridge | str | Path | None = None,
+    **kwargs,
+) -> xr.Dataset:
+    """Simulate one passage; keyword arguments are the fields of SimulationParameters.
+
+    Returns the Dataset of `trainbridge.io.to_dataset` (mid-span u, a, filtered a, DAF_u,
+    u_static, a_max, axle geometry, every parameter as an attribute).
+    """
+    params = SimulationParameters(model=model, **kwargs)
+    return run(params, train=train, bridge=bridge)
+
+
+def run(
+    params: SimulationParameters,
+    train: Train | str | Path | None = None,
+    bridge: Bridge | str | Path | None = None,
+) -> xr.Dataset:
+    """simulate() for a ready SimulationParameters."""
+    case = resolve(params, train, bridge)
+    b, n = case.bridge, case.n_modes
+    system = assemble(params.model, case.train)
+    t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
+    n_steps = int(math.ceil(t_end / params.dt))
+    mid = b.mode_shapes(np.array([0.5 * b.length]), n)
+    result = newmark(
+        system,
+        omega=b.circular_frequencies(n),
+        zeta=b.damping_ratio,
+        length=b.length,
+        modal_amplitude=b.modal_amplitude,
+        phi_out=mid,
+        speed=case.speed,
+        dt=params.dt,
+        n_steps=n_steps,
+        convective=params.convective,
+        record_forces=params.contact_forces,
+        record_units=params.vehicle_dofs,
+    )
+    u_mid = result.displacement[:, 0]
+    a_mid = result.acceleration[:, 0]
+    a_filt = postprocess.lowpass(a_mid, params.dt, b.cutoff_frequency)
+    u_sta = postprocess.static_deflection(b, system.axle_offset, system.axle_load, n)
+    return to_dataset(
+        params=params,
+        case=case,
+        system=system,
+        result=result,
+        u_mid=u_mid,
+        a_mid=a_mid,
+        a_filtered=a_filt,
+        u_static=u_sta,
+    )
