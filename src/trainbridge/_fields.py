@@ -26,7 +26,9 @@ def load_yaml(path: str | Path, what: str) -> dict[str, Any]:
     return data
 
 
-def positive(data: Mapping[str, Any], key: str, where: str, unit: str, *, allow_zero=False) -> float:
+def positive(
+    data: Mapping[str, Any], key: str, where: str, unit: str, *, allow_zero=False
+) -> float:
     """Field `key` of `data` as a finite float > 0 (or >= 0), else InputError naming it."""
     if key not in data:
         raise InputError(f"{where}: field '{key}' is missing (a number in {unit})")

@@ -84,7 +84,7 @@ class Bridge:
     def default_n_modes(self) -> int:
         """Every mode up to the Eurocode cut-off, at least three (EN 1991-2, 6.4.6.5)."""
         f_cut = self.cutoff_frequency
-        n = int(math.floor(math.sqrt(f_cut / self.f1) + 1e-12))
+        n = math.floor(math.sqrt(f_cut / self.f1) + 1e-12)
         return max(3, n)
 
     @property

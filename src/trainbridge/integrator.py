@@ -250,7 +250,11 @@ def _newmark_kernel(
                         dph = amp * wave[i] * cs
                         vw += ph * q[i]
                         vwd += ph * qd[i] + vc * dph * q[i]
-                        vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] - vc * vc * wave[i] * wave[i] * ph * q[i]
+                        vwdd += (
+                            ph * qdd[i]
+                            + 2.0 * vc * dph * qd[i]
+                            - vc * vc * wave[i] * wave[i] * ph * q[i]
+                        )
                 f = load[w] - mw[w] * vwdd
                 u = unit[w]
                 if u >= 0:

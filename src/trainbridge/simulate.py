@@ -15,7 +15,7 @@ from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
 from trainbridge.errors import InputError
 from trainbridge.integrator import newmark
 from trainbridge.io import to_dataset
-from trainbridge.loadmodels import MODELS, assemble
+from trainbridge.loadmodels import MODELS, CouplingSystem, assemble
 from trainbridge.train import DEFAULT_TRAIN_FILE, Train
 
 #: Default time step (s): 1/1000 s resolves the 36 Hz third mode with ~28 steps a period.
@@ -103,12 +103,10 @@ def resolve(
     bridge: Bridge | str | Path | None = None,
 ) -> Case:
     """Apply the parameter handles of sections 3.1-3.5 to the reference bridge and train."""
-    base_bridge = bridge if isinstance(bridge, Bridge) else Bridge.from_file(
-        bridge or DEFAULT_BRIDGE_FILE
+    base_bridge = (
+        bridge if isinstance(bridge, Bridge) else Bridge.from_file(bridge or DEFAULT_BRIDGE_FILE)
     )
-    base_train = train if isinstance(train, Train) else Train.from_file(
-        train or DEFAULT_TRAIN_FILE
-    )
+    base_train = train if isinstance(train, Train) else Train.from_file(train or DEFAULT_TRAIN_FILE)
     new_bridge = base_bridge.with_ei_factor(params.ei_factor)
     if params.zeta is not None:
         new_bridge = new_bridge.with_damping_ratio(params.zeta)
@@ -155,10 +153,17 @@ def run(
 ) -> xr.Dataset:
     """simulate() for a ready SimulationParameters."""
     case = resolve(params, train, bridge)
+    return passage(params, case, assemble(params.model, case.train))
+
+
+def passage(params: SimulationParameters, case: Case, system: CouplingSystem) -> xr.Dataset:
+    """Integrate one passage of `system` over `case.bridge` and post-process it.
+
+    The lower-level entry for custom coupling systems (e.g. a single sprung mass).
+    """
     b, n = case.bridge, case.n_modes
-    system = assemble(params.model, case.train)
     t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
-    n_steps = int(math.ceil(t_end / params.dt))
+    n_steps = math.ceil(t_end / params.dt - 1e-9)
     mid = b.mode_shapes(np.array([0.5 * b.length]), n)
     result = newmark(
         system,

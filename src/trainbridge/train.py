@@ -146,7 +146,9 @@ class Train:
     def axle_offsets(self) -> np.ndarray:
         """Distance (m) of every axle behind the first axle, in running order."""
         fronts = np.cumsum([0.0] + [v.length for v in self.sequence[:-1]])
-        pos = np.concatenate([f + v.axle_positions for f, v in zip(fronts, self.sequence)])
+        pos = np.concatenate(
+            [f + v.axle_positions for f, v in zip(fronts, self.sequence, strict=True)]
+        )
         return pos - pos[0]
 
     @property

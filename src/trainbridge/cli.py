@@ -1,0 +1,144 @@
+"""Command line: `trainbridge simulate ...` and `trainbridge info ...`.
+
+Bad input exits with status 2 and one line on stderr naming the field; nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from trainbridge.errors import InputError
+from trainbridge.loadmodels import MODELS
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, no usage dump
+        raise InputError(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="trainbridge", description="Train-bridge interaction (Liu et al. 2009).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser("simulate", help="simulate one passage and write NetCDF")
+    s.add_argument("--model", required=True, help=f"load model: {', '.join(MODELS)}")
+    speed = s.add_mutually_exclusive_group(required=True)
+    speed.add_argument("--speed-kmh", type=float, help="train speed (km/h)")
+    speed.add_argument("--alpha", type=float, help="speed parameter v / (f_b d) (-)")
+    s.add_argument("--kappa", type=float, help="frequency ratio f_vb / f_b (-)")
+    s.add_argument("--gamma", type=float, help="mass ratio M_v / M_b (-)")
+    s.add_argument("--ei-factor", type=float, default=1.0, help="bending stiffness factor")
+    s.add_argument("--zeta", type=float, help="bridge modal damping ratio, in [0, 1)")
+    s.add_argument("--n-modes", type=int, help="number of bridge modes (default: Eurocode)")
+    s.add_argument("--dt", type=float, help="time step (s)")
+    s.add_argument("--free-time", type=float, help="time after the last axle leaves (s)")
+    s.add_argument("--no-convective", action="store_true", help="drop moving-contact terms")
+    s.add_argument(
+        "--fixed-damping",
+        action="store_true",
+        help="keep suspension dampers when stiffness or masses are scaled",
+    )
+    s.add_argument("--contact-forces", action="store_true", help="store contact forces")
+    s.add_argument("--vehicle-dofs", action="store_true", help="store vehicle displacements")
+    s.add_argument("--train", help="train YAML file (default: ETR500Y)")
+    s.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    s.add_argument("--out", required=True, help="output NetCDF file")
+    i = sub.add_parser("info", help="print Table 1 and the derived quantities")
+    i.add_argument("--train", help="train YAML file (default: ETR500Y)")
+    i.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    return p
+
+
+def _simulate(args: argparse.Namespace) -> None:
+    from trainbridge.io import write_netcdf
+    from trainbridge.simulate import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
+
+    params = SimulationParameters(
+        model=args.model,
+        speed_kmh=args.speed_kmh,
+        alpha=args.alpha,
+        kappa=args.kappa,
+        gamma=args.gamma,
+        ei_factor=args.ei_factor,
+        zeta=args.zeta,
+        n_modes=args.n_modes,
+        dt=DEFAULT_DT if args.dt is None else args.dt,
+        free_time=DEFAULT_FREE_TIME if args.free_time is None else args.free_time,
+        convective=not args.no_convective,
+        keep_damping_ratio=not args.fixed_damping,
+        contact_forces=args.contact_forces,
+        vehicle_dofs=args.vehicle_dofs,
+    )
+    if not args.out.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    ds = run(params, train=args.train, bridge=args.bridge)
+    write_netcdf(ds, args.out)
+    print(
+        f"{args.model}: v = {float(ds.speed) * 3.6:.2f} km/h (alpha = {float(ds.alpha):.4f}), "
+        f"DAF_u = {float(ds.daf_u):.4f}, a_max = {float(ds.a_max):.4f} m/s2 -> {args.out}"
+    )
+
+
+def info_table(train_file: str | None = None, bridge_file: str | None = None) -> str:
+    """Table 1 of the paper and the derived quantities of section 3, as text."""
+    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+    from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+
+    train = Train.from_file(train_file or DEFAULT_TRAIN_FILE)
+    bridge = Bridge.from_file(bridge_file or DEFAULT_BRIDGE_FILE)
+    rows = [
+        ("car body mass M2", "kg", "car_body_mass"),
+        ("bogie mass M1", "kg", "bogie_mass"),
+        ("wheelset mass Mw", "kg", "wheelset_mass"),
+        ("primary stiffness Kv", "N/m", "primary_stiffness"),
+        ("primary damping Cv", "N s/m", "primary_damping"),
+        ("secondary stiffness Kvv", "N/m", "secondary_stiffness"),
+        ("secondary damping Cvv", "N s/m", "secondary_damping"),
+        ("carriage length d", "m", "length"),
+        ("bogie pivot distance", "m", "bogie_pivot_distance"),
+        ("bogie wheelbase", "m", "bogie_wheelbase"),
+    ]
+    names = list(train.vehicles)
+    lines = [f"{train.name}: " + " + ".join(train.formation), ""]
+    lines.append(f"{'item':<26}{'unit':<8}" + "".join(f"{n:>16}" for n in names))
+    for label, unit, attr in rows:
+        cells = "".join(f"{getattr(train.vehicles[n], attr):>16,.10g}" for n in names)
+        lines.append(f"{label:<26}{unit:<8}{cells}")
+    derived = [
+        ("axle load F_G", "kN", [train.vehicles[n].axle_load(train.g) / 1e3 for n in names]),
+        ("f_vc (eq. 10)", "Hz", [train.vehicles[n].f_vc for n in names]),
+        ("f_vb (eq. 11)", "Hz", [train.vehicles[n].f_vb for n in names]),
+    ]
+    for label, unit, vals in derived:
+        lines.append(f"{label:<26}{unit:<8}" + "".join(f"{v:>16.4f}" for v in vals))
+    v_crit = train.critical_speed(bridge)
+    lines += [
+        "",
+        f"bridge {bridge.name}: L = {bridge.length:g} m, m = {bridge.mass_per_length:g} kg/m, "
+        f"EI = {bridge.bending_stiffness:.4g} N m2, zeta = {bridge.damping_ratio:g}",
+        f"f_b = {bridge.f1:.4f} Hz, modes to {bridge.cutoff_frequency:g} Hz: "
+        f"{bridge.default_n_modes()} (f = "
+        + ", ".join(f"{f:.2f}" for f in bridge.frequencies(bridge.default_n_modes()))
+        + " Hz)",
+        f"M_v = {train.total_mass:,.0f} kg (bodies + bogies), M_b = {bridge.mass:,.0f} kg",
+        f"kappa = f_vb/f_b = {train.kappa(bridge):.4f}, gamma = M_v/M_b = "
+        f"{train.gamma(bridge):.4f}",
+        f"d = {train.characteristic_length:g} m, critical speed (alpha = 1) = "
+        f"{v_crit:.2f} m/s = {v_crit * 3.6:.1f} km/h, g = {train.g:g} m s-2",
+    ]
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `trainbridge` console script."""
+    try:
+        args = _parser().parse_args(argv)
+        if args.command == "simulate":
+            _simulate(args)
+        else:
+            print(info_table(args.train, args.bridge))
+    except InputError as exc:
+        print(f"trainbridge: error: {exc}", file=sys.stderr)
+        return 2
+    return 0

@@ -1,0 +1,88 @@
+"""Command line: a good run writes the NetCDF schema; bad input is one clear line, no file."""
+
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+import yaml
+
+from trainbridge.cli import main
+from trainbridge.train import DEFAULT_TRAIN_FILE
+
+
+def test_simulate_writes_schema(tmp_path, capsys):
+    out = tmp_path / "c.nc"
+    assert main(["simulate", "--model", "c", "--alpha", "1", "--out", str(out),
+                 "--contact-forces"]) == 0  # fmt: skip
+    printed = capsys.readouterr().out
+    assert "DAF_u = " in printed and "a_max = " in printed
+    with xr.open_dataset(out) as ds:
+        for name in ("u_mid", "a_mid", "a_mid_filtered", "axle_offset", "axle_load",
+                     "daf_u", "u_static", "a_max", "contact_force"):  # fmt: skip
+            assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
+        assert ds.time.attrs["units"] == "s"
+        assert ds.u_mid.attrs["units"] == "m" and ds.a_mid.attrs["units"] == "m s-2"
+        assert ds.sizes["axle"] == 40
+        assert ds.attrs["param_model"] == "c" and ds.attrs["param_alpha"] == 1.0
+        assert "trainbridge_version" in ds.attrs
+        assert f"DAF_u = {float(ds.daf_u):.4f}" in printed
+
+
+def test_info_prints_table1_and_derived(capsys):
+    assert main(["info"]) == 0
+    text = capsys.readouterr().out
+    for expected in ("176.4", "112.9", "0.4903", "4.0622", "kappa = f_vb/f_b = 1.0134",
+                     "gamma = M_v/M_b = 1.1495", "376.6 km/h", "f_b = 4.0083"):  # fmt: skip
+        assert expected in text, expected
+
+
+def _bad_train(tmp_path, edit):
+    data = yaml.safe_load(DEFAULT_TRAIN_FILE.read_text())
+    edit(data)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def _drop_mass(d):
+    del d["vehicles"]["passenger_car"]["car_body_mass"]
+
+
+def _negative_stiffness(d):
+    d["vehicles"]["locomotive"]["secondary_stiffness"] = -4.0
+
+
+CASES = {
+    "unknown model": (["--model", "z", "--alpha", "1"], "model", None),
+    "negative speed": (["--model", "c", "--speed-kmh", "-10"], "speed_kmh", None),
+    "zeta too large": (["--model", "c", "--alpha", "1", "--zeta", "1.2"], "zeta", None),
+    "zeta negative": (["--model", "c", "--alpha", "1", "--zeta", "-0.1"], "zeta", None),
+    "missing train file": (["--model", "c", "--alpha", "1", "--train", "nope.yaml"],
+                           "not found", None),
+    "train missing field": (["--model", "c", "--alpha", "1"], "car_body_mass", _drop_mass),
+    "train non-physical field": (["--model", "c", "--alpha", "1"], "secondary_stiffness",
+                                 _negative_stiffness),
+    "no speed": (["--model", "c"], "speed", None),
+    "speed twice": (["--model", "c", "--alpha", "1", "--speed-kmh", "100"], "alpha", None),
+    "not a number": (["--model", "c", "--alpha", "fast"], "alpha", None),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_bad_input_is_one_clear_line(case, tmp_path):
+    args, field, edit = CASES[case]
+    out = tmp_path / "out.nc"
+    if edit is not None:
+        args = [*args, "--train", _bad_train(tmp_path, edit)]
+    proc = subprocess.run(
+        [sys.executable, "-m", "trainbridge", "simulate", *args, "--out", str(out)],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("trainbridge: error:") and field in lines[0]
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()
+    assert list(tmp_path.glob("*.nc*")) == []
