@@ -86,3 +86,22 @@ def test_bad_input_is_one_clear_line(case, tmp_path):
     assert "Traceback" not in proc.stderr
     assert not out.exists()
     assert list(tmp_path.glob("*.nc*")) == []
+
+
+def test_several_models_share_one_file(tmp_path, capsys):
+    out = tmp_path / "point.nc"
+    args = ["simulate", "--model", "moving,c", "--alpha", "0.9", "--out", str(out)]
+    assert main([*args, "--attr", "code_version=abc123"]) == 0
+    with xr.open_dataset(out) as ds:
+        assert list(ds.model.values) == ["moving", "c"]
+        assert ds.u_mid.dims == ("model", "time") and ds.daf_u.dims == ("model",)
+        assert ds.axle_offset.dims == ("axle",)
+        assert ds.attrs["code_version"] == "abc123"
+        assert float(ds.daf_u.sel(model="c")) < float(ds.daf_u.sel(model="moving"))
+
+
+def test_bad_attr_rejected(tmp_path):
+    out = tmp_path / "x.nc"
+    assert main(["simulate", "--model", "c", "--alpha", "1", "--out", str(out),
+                 "--attr", "no-equals"]) == 2  # fmt: skip
+    assert not out.exists()

@@ -11,6 +11,8 @@ import yaml
 
 from trainbridge.errors import InputError
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def load_yaml(path: str | Path, what: str) -> dict[str, Any]:
     """Read a YAML mapping; missing, unreadable or malformed files raise InputError."""
@@ -18,7 +20,7 @@ def load_yaml(path: str | Path, what: str) -> dict[str, Any]:
     if not path.is_file():
         raise InputError(f"{what} file '{path}' not found")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_LOADER)
     except (OSError, yaml.YAMLError) as exc:
         raise InputError(f"{what} file '{path}' is not valid YAML: {exc}") from None
     if not isinstance(data, dict):

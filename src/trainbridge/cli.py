@@ -22,7 +22,12 @@ def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="trainbridge", description="Train-bridge interaction (Liu et al. 2009).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     s = sub.add_parser("simulate", help="simulate one passage and write NetCDF")
-    s.add_argument("--model", required=True, help=f"load model: {', '.join(MODELS)}")
+    s.add_argument(
+        "--model",
+        required=True,
+        help=f"load model, or a comma-separated list (one file, a model dimension): "
+        f"{', '.join(MODELS)}",
+    )
     speed = s.add_mutually_exclusive_group(required=True)
     speed.add_argument("--speed-kmh", type=float, help="train speed (km/h)")
     speed.add_argument("--alpha", type=float, help="speed parameter v / (f_b d) (-)")
@@ -44,40 +49,72 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--train", help="train YAML file (default: ETR500Y)")
     s.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
     s.add_argument("--out", required=True, help="output NetCDF file")
+    s.add_argument(
+        "--attr",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="extra global attribute for the file (repeatable), e.g. code_version=...",
+    )
     i = sub.add_parser("info", help="print Table 1 and the derived quantities")
     i.add_argument("--train", help="train YAML file (default: ETR500Y)")
     i.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
     return p
 
 
-def _simulate(args: argparse.Namespace) -> None:
-    from trainbridge.io import write_netcdf
-    from trainbridge.simulate import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
+def _attrs(pairs: list[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.isidentifier():
+            raise InputError(f"'--attr' takes KEY=VALUE with KEY an identifier, got '{pair}'")
+        out[key] = value
+    return out
 
-    params = SimulationParameters(
-        model=args.model,
-        speed_kmh=args.speed_kmh,
-        alpha=args.alpha,
-        kappa=args.kappa,
-        gamma=args.gamma,
-        ei_factor=args.ei_factor,
-        zeta=args.zeta,
-        n_modes=args.n_modes,
-        dt=DEFAULT_DT if args.dt is None else args.dt,
-        free_time=DEFAULT_FREE_TIME if args.free_time is None else args.free_time,
-        convective=not args.no_convective,
-        keep_damping_ratio=not args.fixed_damping,
-        contact_forces=args.contact_forces,
-        vehicle_dofs=args.vehicle_dofs,
-    )
+
+def _simulate(args: argparse.Namespace) -> None:
+    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+    from trainbridge.io import stack_models, write_netcdf
+    from trainbridge.simulate import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
+    from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+
+    models = args.model.split(",")
     if not args.out.endswith(".nc"):
         raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
-    ds = run(params, train=args.train, bridge=args.bridge)
+    if len(models) > 1 and args.vehicle_dofs:
+        raise InputError("'--vehicle-dofs' needs a single '--model'")
+    extra = _attrs(args.attr)
+    all_params = [
+        SimulationParameters(
+            model=model,
+            speed_kmh=args.speed_kmh,
+            alpha=args.alpha,
+            kappa=args.kappa,
+            gamma=args.gamma,
+            ei_factor=args.ei_factor,
+            zeta=args.zeta,
+            n_modes=args.n_modes,
+            dt=DEFAULT_DT if args.dt is None else args.dt,
+            free_time=DEFAULT_FREE_TIME if args.free_time is None else args.free_time,
+            convective=not args.no_convective,
+            keep_damping_ratio=not args.fixed_damping,
+            contact_forces=args.contact_forces,
+            vehicle_dofs=args.vehicle_dofs,
+        )
+        for model in models
+    ]  # every model checked before any simulation starts
+    train = Train.from_file(args.train or DEFAULT_TRAIN_FILE)
+    bridge = Bridge.from_file(args.bridge or DEFAULT_BRIDGE_FILE)
+    results = [run(params, train=train, bridge=bridge) for params in all_params]
+    ds = results[0] if len(results) == 1 else stack_models(results)
+    ds.attrs.update(extra)
     write_netcdf(ds, args.out)
-    print(
-        f"{args.model}: v = {float(ds.speed) * 3.6:.2f} km/h (alpha = {float(ds.alpha):.4f}), "
-        f"DAF_u = {float(ds.daf_u):.4f}, a_max = {float(ds.a_max):.4f} m/s2 -> {args.out}"
-    )
+    for model, one in zip(models, results, strict=True):
+        print(
+            f"{model}: v = {float(one.speed) * 3.6:.2f} km/h (alpha = {float(one.alpha):.4f}), "
+            f"DAF_u = {float(one.daf_u):.4f}, a_max = {float(one.a_max):.4f} m/s2"
+        )
+    print(f"-> {args.out}")
 
 
 def info_table(train_file: str | None = None, bridge_file: str | None = None) -> str:

@@ -38,6 +38,8 @@ class NewmarkResult:
     acceleration: np.ndarray  # (n_t, n_out) m s-2
     contact_force: np.ndarray | None  # (n_t, n_w) N, wheel on rail or bridge, downward
     unit_displacement: np.ndarray | None  # (n_t, n_z) m
+    modal_displacement_end: np.ndarray  # (n,) q at the last step
+    modal_velocity_end: np.ndarray  # (n,) q' at the last step
 
 
 @numba.njit(cache=True)
@@ -265,7 +267,7 @@ def _newmark_kernel(
                         lzd += lever[w, d] * zd[u, d]
                     f += kw[w] * (lz - vw) + cw[w] * (lzd - vwd)
                 f_out[step + 1, w] = f
-    return u_out, a_out, f_out, z_out
+    return u_out, a_out, f_out, z_out, q, qd
 
 
 def newmark(
@@ -294,7 +296,7 @@ def newmark(
     eff = system.unit_stiffness + (gamma / (beta * dt)) * system.unit_damping
     eff = eff + system.unit_mass / (beta * dt * dt)
     uinv = np.linalg.inv(eff) if eff.shape[0] else np.zeros_like(eff)
-    u, a, f, z = _newmark_kernel(
+    u, a, f, z, q_end, qd_end = _newmark_kernel(
         float(dt), int(n_steps), float(speed), float(length), float(modal_amplitude),
         np.ascontiguousarray(omega, dtype=float), float(zeta),
         np.ascontiguousarray(np.atleast_2d(phi_out), dtype=float),
@@ -314,4 +316,6 @@ def newmark(
         acceleration=a,
         contact_force=f if record_forces else None,
         unit_displacement=z if record_units else None,
+        modal_displacement_end=q_end,
+        modal_velocity_end=qd_end,
     )

@@ -47,7 +47,7 @@ def to_dataset(
         "a_mid_filtered": _var(
             "time", a_filtered, "m s-2",
             f"mid-span vertical acceleration, low-pass {b.cutoff_frequency:g} Hz", **down,
-            filter=f"Butterworth order {postprocess.FILTER_ORDER}, zero phase (sosfiltfilt)",
+            filter=f"zero-phase Butterworth, order {postprocess.FILTER_ORDER} forward-backward",
         ),
         "axle_offset": _var("axle", system.axle_offset, "m", "axle distance behind first axle"),
         "axle_load": _var("axle", system.axle_load, "N", "static axle load F_G"),
@@ -98,6 +98,36 @@ def to_dataset(
         "references": "Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib. 325, 240-251",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+#: Variables that differ between load models at one parameter point.
+MODEL_VARIABLES = ("u_mid", "a_mid", "a_mid_filtered", "daf_u", "a_max", "contact_force")
+
+
+def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
+    """Several load models at one parameter point in one Dataset with a `model` dimension.
+
+    Variables that depend on the model (MODEL_VARIABLES) gain the dimension; the axle
+    geometry, u_static, speed and the ratios are shared. Attributes that differ between the
+    models (model, title, param_model) are dropped; `model` becomes a coordinate.
+    """
+    models = [ds.attrs["model"] for ds in datasets]
+    if len(set(models)) != len(models):
+        raise ValueError(f"models repeat: {models}")
+    if any("vehicle_displacement" in ds for ds in datasets):
+        raise ValueError("vehicle DOFs differ between models: write one model per file")
+    names = [v for v in MODEL_VARIABLES if v in datasets[0]]
+    out = xr.concat(
+        datasets,
+        dim=xr.Variable("model", models, attrs={"long_name": "load model"}),
+        data_vars=names,
+        coords="minimal",
+        compat="equals",
+        combine_attrs="drop_conflicts",
+    )
+    out.attrs["models"] = ",".join(models)
+    out.attrs["title"] = f"{', '.join(models)} at one parameter point"
+    return out
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:

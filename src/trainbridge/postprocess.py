@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
+from trainbridge.analytic import free_vibration
 from trainbridge.bridge import Bridge
 
 #: Butterworth order of the low-pass filter (applied forward and backward: zero phase).
@@ -17,34 +17,60 @@ def static_deflection(
     axle_load: np.ndarray,
     n_modes: int,
     x: float | None = None,
-    step: float = 0.01,
+    step: float = 0.001,
 ) -> float:
     """Maximum static deflection u_sta (m, downward) at x (default mid-span).
 
-    The train is placed at every position on a grid of `step` metres; the static modal
-    solution q_n = sum_i F_i phi_n(x_i) / omega_n^2 uses the same n_modes as the dynamic
-    run, so DAF_u -> 1 as the speed -> 0 exactly.
+    The static modal solution q_n = sum_i F_i phi_n(x_i) / omega_n^2 uses the same n_modes
+    as the dynamic run, so DAF_u -> 1 as the speed -> 0 exactly. The train front is placed
+    on a 0.1 m grid, then every near-maximum is refined to `step` metres.
     """
     x = 0.5 * bridge.length if x is None else x
-    omega2 = bridge.circular_frequencies(n_modes) ** 2
-    phi_x = bridge.mode_shapes(np.array(x), n_modes)  # (n,)
-    front = np.arange(0.0, axle_offset[-1] + bridge.length + step, step)
-    positions = front[:, None] - axle_offset[None, :]  # (n_pos, n_axle)
-    influence = bridge.mode_shapes(positions, n_modes) @ (phi_x / omega2)  # (n_pos, n_axle)
-    return float(np.max(influence @ axle_load))
+    weights = bridge.mode_shapes(np.array(x), n_modes) / bridge.circular_frequencies(n_modes) ** 2
+
+    def deflection(front: np.ndarray) -> np.ndarray:
+        positions = front[:, None] - axle_offset[None, :]  # (n_pos, n_axle)
+        return (bridge.mode_shapes(positions, n_modes) @ weights) @ axle_load
+
+    coarse = 0.1
+    front = np.arange(0.0, axle_offset[-1] + bridge.length + coarse, coarse)
+    values = deflection(front)
+    best = float(values.max())
+    candidates = np.argsort(values)[-8:]
+    fine = np.linspace(-coarse, coarse, round(2 * coarse / step) + 1)
+    for i in candidates:
+        best = max(best, float(deflection(front[i] + fine).max()))
+    return best
 
 
-def lowpass(acc: np.ndarray, dt: float, cutoff: float, order: int = FILTER_ORDER) -> np.ndarray:
-    """Zero-phase Butterworth low-pass (scipy sosfiltfilt) of a history sampled at dt (s).
+def lowpass(
+    acc: np.ndarray,
+    dt: float,
+    cutoff: float,
+    order: int = FILTER_ORDER,
+    tail: np.ndarray | None = None,
+) -> np.ndarray:
+    """Zero-phase Butterworth low-pass of a history sampled at dt (s), cut-off in Hz.
 
-    Zero phase keeps the peaks where they are; the forward-backward pass gives an effective
-    order of 2 x `order` and a gain of 1/2 (-6 dB) at `cutoff` (Hz).
+    Applied in the frequency domain with gain |H(f)|^2 = 1 / (1 + (f / cutoff)^(2 order)):
+    the magnitude of a Butterworth filter of `order` run forward and backward (as
+    scipy.signal.sosfiltfilt does), so peaks stay in place and the gain is 1/2 at `cutoff`.
+    The history is zero-padded (before the train arrives the bridge is at rest); `tail`,
+    the true continuation of the history (e.g. the free vibration after the record ends),
+    is appended before filtering and dropped after, so the end of the record has no edge.
     """
     fs = 1.0 / dt
     if cutoff >= 0.5 * fs:
         raise ValueError(f"cut-off {cutoff:g} Hz is above the Nyquist frequency {fs / 2:g} Hz")
-    sos = signal.butter(order, cutoff, btype="low", fs=fs, output="sos")
-    return signal.sosfiltfilt(sos, acc, axis=0)
+    n = acc.shape[0]
+    if tail is not None:
+        acc = np.concatenate([acc, tail], axis=0)
+    n_fft = 1 << (2 * acc.shape[0] - 1).bit_length()
+    freq = np.fft.rfftfreq(n_fft, dt)
+    gain = 1.0 / (1.0 + (freq / cutoff) ** (2 * order))
+    spec = np.fft.rfft(acc, n_fft, axis=0)
+    gain = gain.reshape((-1,) + (1,) * (acc.ndim - 1))
+    return np.fft.irfft(spec * gain, n_fft, axis=0)[:n]
 
 
 def daf(u_dyn: np.ndarray, u_static: float) -> float:
@@ -57,8 +83,30 @@ def a_max(acc_filtered: np.ndarray) -> float:
     return float(np.max(np.abs(acc_filtered)))
 
 
-def spectrum(acc: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """One-sided Fourier amplitude |A(f)| (m s-1, i.e. m s-2 per Hz) and frequencies (Hz)."""
-    amp = np.abs(np.fft.rfft(acc)) * dt
-    freq = np.fft.rfftfreq(acc.size, dt)
+def spectrum(acc: np.ndarray, dt: float, resolution: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided Fourier amplitude |A(f)| (m s-1, i.e. m s-2 per Hz) and frequencies (Hz).
+
+    The history is zero-padded so that the frequency grid has at most `resolution` Hz
+    between lines (interpolating the spectrum of the finite record, not refining it).
+    """
+    n_fft = max(acc.size, int(np.ceil(1.0 / (dt * resolution))))
+    amp = np.abs(np.fft.rfft(acc, n_fft)) * dt
+    freq = np.fft.rfftfreq(n_fft, dt)
     return freq, amp
+
+
+def free_vibration_tail(
+    bridge: Bridge,
+    q_end: np.ndarray,
+    qd_end: np.ndarray,
+    dt: float,
+    duration: float,
+    x: float | None = None,
+) -> np.ndarray:
+    """Acceleration (m s-2) at x (default mid-span) over `duration` s after the record end,
+    once the train has left: each mode vibrates freely from its final state (exact)."""
+    x = 0.5 * bridge.length if x is None else x
+    n = q_end.size
+    tau = np.arange(1, round(duration / dt) + 1) * dt
+    _, _, qdd = free_vibration(bridge, tau, q_end, qd_end)
+    return qdd @ bridge.mode_shapes(np.array(x), n)

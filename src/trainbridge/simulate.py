@@ -181,7 +181,14 @@ def passage(params: SimulationParameters, case: Case, system: CouplingSystem) ->
     )
     u_mid = result.displacement[:, 0]
     a_mid = result.acceleration[:, 0]
-    a_filt = postprocess.lowpass(a_mid, params.dt, b.cutoff_frequency)
+    tail = postprocess.free_vibration_tail(
+        b,
+        result.modal_displacement_end,
+        result.modal_velocity_end,
+        params.dt,
+        duration=max(1.0, 20.0 / b.cutoff_frequency),
+    )
+    a_filt = postprocess.lowpass(a_mid, params.dt, b.cutoff_frequency, tail=tail)
     u_sta = postprocess.static_deflection(b, system.axle_offset, system.axle_load, n)
     return to_dataset(
         params=params,

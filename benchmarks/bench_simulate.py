@@ -1,0 +1,80 @@
+"""Wall time of one passage per load model (prints numbers; not a test).
+
+    python benchmarks/bench_simulate.py [--repeat N]
+
+For each model: simulate() at 150 km/h and at alpha = 1 with the defaults (median of N runs,
+after one warm-up that loads the compiled kernel), the kernel alone, and microseconds per
+time step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from trainbridge import MODELS, SimulationParameters, assemble, simulate
+from trainbridge.integrator import newmark
+from trainbridge.simulate import resolve
+
+
+def _median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _kernel_call(model: str, **speed):
+    params = SimulationParameters(model=model, **speed)
+    case = resolve(params)
+    system = assemble(model, case.train)
+    b = case.bridge
+    n = case.n_modes
+    t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
+    n_steps = int(np.ceil(t_end / params.dt))
+
+    def call():
+        newmark(
+            system,
+            omega=b.circular_frequencies(n),
+            zeta=b.damping_ratio,
+            length=b.length,
+            modal_amplitude=b.modal_amplitude,
+            phi_out=b.mode_shapes(np.array([0.5 * b.length]), n),
+            speed=case.speed,
+            dt=params.dt,
+            n_steps=n_steps,
+        )
+
+    return call, n_steps
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    simulate("c", alpha=1.0)
+    print(f"first call (import of the cached kernel or its compilation): "
+          f"{time.perf_counter() - t0:.2f} s")  # fmt: skip
+    header = f"{'model':<8}{'case':<12}{'steps':>8}{'simulate [s]':>14}{'kernel [s]':>12}"
+    print(header + f"{'us/step':>10}")
+    for model in MODELS:
+        for label, speed in (("150 km/h", {"speed_kmh": 150.0}), ("alpha = 1", {"alpha": 1.0})):
+            full = _median_time(lambda m=model, s=speed: simulate(m, **s), args.repeat)
+            call, n_steps = _kernel_call(model, **speed)
+            call()
+            kernel = _median_time(call, args.repeat)
+            print(
+                f"{model:<8}{label:<12}{n_steps:>8}{full:>14.4f}{kernel:>12.4f}"
+                f"{kernel / n_steps * 1e6:>10.2f}"
+            )
+
+
+if __name__ == "__main__":
+    main()
