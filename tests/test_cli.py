@@ -3,10 +3,12 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import xarray as xr
 import yaml
 
+from trainbridge import simulate
 from trainbridge.cli import main
 from trainbridge.train import DEFAULT_TRAIN_FILE
 
@@ -97,7 +99,10 @@ def test_several_models_share_one_file(tmp_path, capsys):
         assert ds.u_mid.dims == ("model", "time") and ds.daf_u.dims == ("model",)
         assert ds.axle_offset.dims == ("axle",)
         assert ds.attrs["code_version"] == "abc123"
-        assert float(ds.daf_u.sel(model="c")) < float(ds.daf_u.sel(model="moving"))
+        for model in ("moving", "c"):
+            alone = simulate(model, alpha=0.9)
+            assert float(ds.daf_u.sel(model=model)) == float(alone.daf_u)
+            np.testing.assert_array_equal(ds.a_mid.sel(model=model).values, alone.a_mid.values)
 
 
 def test_bad_attr_rejected(tmp_path):
