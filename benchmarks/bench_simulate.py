@@ -17,7 +17,7 @@ import numpy as np
 
 from trainbridge import MODELS, SimulationParameters, assemble, simulate
 from trainbridge.integrator import newmark
-from trainbridge.simulate import resolve
+from trainbridge.simulation import resolve
 
 
 def _median_time(fn, repeat: int) -> float:

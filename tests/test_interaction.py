@@ -8,7 +8,7 @@ import pytest
 from trainbridge import Bridge, CouplingSystem, SimulationParameters, assemble, simulate
 from trainbridge.analytic import moving_load_midspan
 from trainbridge.integrator import newmark
-from trainbridge.simulate import passage, resolve
+from trainbridge.simulation import passage, resolve
 
 
 def test_sprung_mass_benchmark():

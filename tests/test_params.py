@@ -3,7 +3,7 @@
 import pytest
 
 from trainbridge import InputError, SimulationParameters
-from trainbridge.simulate import resolve
+from trainbridge.simulation import resolve
 
 
 def _case(**kw):

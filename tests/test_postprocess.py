@@ -42,7 +42,7 @@ def test_free_vibration_tail_continues_the_record():
     # state at the end of the short record from the long one: rerun the kernel pieces
     from trainbridge import SimulationParameters, assemble
     from trainbridge.integrator import newmark
-    from trainbridge.simulate import resolve
+    from trainbridge.simulation import resolve
 
     case = resolve(SimulationParameters(model="moving", alpha=1.0))
     b = case.bridge

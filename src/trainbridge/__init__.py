@@ -2,15 +2,31 @@
 
 Data flow: Bridge -> Train -> load model (assemble) -> Newmark integrator -> post-processing
 -> xarray Dataset / NetCDF. Reproduces Liu, Reynders, De Roeck & Lombaert (2009).
+
+Names are imported lazily, so `import trainbridge.studies` (used while a workflow is
+parsed) does not pay for xarray and numba.
 """
 
-from trainbridge.bridge import Bridge
-from trainbridge.errors import InputError
-from trainbridge.io import write_netcdf
-from trainbridge.loadmodels import MODELS, CouplingSystem, assemble
-from trainbridge.simulate import SimulationParameters, run, simulate
-from trainbridge.train import Train, VehicleType
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
 from trainbridge.version import __version__
+
+_EXPORTS = {
+    "Bridge": "trainbridge.bridge",
+    "InputError": "trainbridge.errors",
+    "write_netcdf": "trainbridge.io",
+    "MODELS": "trainbridge.loadmodels",
+    "CouplingSystem": "trainbridge.loadmodels",
+    "assemble": "trainbridge.loadmodels",
+    "SimulationParameters": "trainbridge.simulation",
+    "run": "trainbridge.simulation",
+    "simulate": "trainbridge.simulation",
+    "Train": "trainbridge.train",
+    "VehicleType": "trainbridge.train",
+}
 
 __all__ = [
     "MODELS",
@@ -26,3 +42,17 @@ __all__ = [
     "simulate",
     "write_netcdf",
 ]
+
+if TYPE_CHECKING:
+    from trainbridge.bridge import Bridge
+    from trainbridge.errors import InputError
+    from trainbridge.io import write_netcdf
+    from trainbridge.loadmodels import MODELS, CouplingSystem, assemble
+    from trainbridge.simulation import SimulationParameters, run, simulate
+    from trainbridge.train import Train, VehicleType
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'trainbridge' has no attribute {name!r}")

@@ -75,7 +75,7 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
 def _simulate(args: argparse.Namespace) -> None:
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
     from trainbridge.io import stack_models, write_netcdf
-    from trainbridge.simulate import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
+    from trainbridge.simulation import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
     from trainbridge.train import DEFAULT_TRAIN_FILE, Train
 
     models = args.model.split(",")

@@ -16,7 +16,7 @@ from trainbridge.version import __version__
 if TYPE_CHECKING:
     from trainbridge.integrator import NewmarkResult
     from trainbridge.loadmodels import CouplingSystem
-    from trainbridge.simulate import Case, SimulationParameters
+    from trainbridge.simulation import Case, SimulationParameters
 
 #: Compression of time histories; shuffle + zlib keeps a passage to a few hundred kB.
 ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
