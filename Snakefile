@@ -1,0 +1,37 @@
+# Reproduction of Liu, Reynders, De Roeck & Lombaert (2009), J. Sound Vib.:
+# one simulation job per parameter point, studies aggregated into figures 3-13 and Table 1.
+# Run: snakemake --cores 2   (the workflow profile workflow/profiles/default is picked up)
+
+
+from snakemake.utils import min_version, validate
+
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "config/schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/archive.smk"
+
+
+rule all:
+    input:
+        expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["pdf", "png"]),
+        expand("results/studies/{study}.nc", study=STUDIES),
+        expand("results/tables/{study}.csv", study=STUDIES),
+        "results/tables/table1.csv",
+        "results/tables/table1.md",
+        "results/tables/claims.md",
+    default_target: True

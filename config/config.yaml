@@ -1,0 +1,53 @@
+# Studies of Liu et al. (2009), sections 3.1-3.5, and the geometry sensitivity of
+# REPRODUCTION-NOTES 9. Every field is checked against config/schema.yaml (defaults there).
+# Values: numbers and {start, stop, step} ranges (stop included), rounded to 6 decimals.
+name: liu2009-train-bridge
+train: config/trains/etr500y.yaml
+bridge: config/bridges/liu2009.yaml
+
+simulation:
+  dt: 0.001            # s, Newmark time step (converged: see docs/model.md)
+  free_time: 1.0       # s of free vibration after the last axle leaves the span
+  n_modes: null        # null: every mode up to max(30 Hz, 1.5 f1), at least 3
+  convective: true     # moving-contact terms of the wheel velocity and acceleration
+  keep_damping_ratio: true
+
+# The reference case every study starts from: alpha = 1 (resonance), the bridge's zeta.
+reference:
+  alpha: 1.0
+  zeta: 0.02
+
+alpha_grid: &alpha_grid
+  - {start: 0.2, stop: 0.8, step: 0.02}
+  - {start: 0.8, stop: 1.2, step: 0.005}
+
+studies:
+  speed:               # figures 3-5
+    models: [moving, a, b, c]
+    sweep:
+      alpha: *alpha_grid
+  kappa:               # figures 6-7
+    models: [moving, a, b, c]
+    sweep:
+      kappa: [{start: 0.1, stop: 2.0, step: 0.05}]
+  gamma:               # figures 8-9
+    models: [moving, a, b, c]
+    sweep:
+      gamma: [{start: 0.1, stop: 3.0, step: 0.1}]
+  stiffness:           # figures 10-11
+    models: [moving, c]
+    sweep:
+      ei_factor: [0.5, 1.0, 2.0]
+      alpha: *alpha_grid
+  damping:             # figures 12-13
+    models: [moving, a, b, c]
+    sweep:
+      zeta: [0.01, 0.015, 0.02, 0.025, 0.03]
+  pivot:               # figure S1: passenger-car bogie pivots 14.45 m instead of 19.0 m
+    models: [moving, c]
+    train: config/trains/etr500y_pivot14.45.yaml
+    sweep:
+      alpha: *alpha_grid
+
+archive:
+  include_points: false   # true: every per-point time history goes into the archive too

@@ -1,0 +1,92 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Configuration of the train-bridge interaction workflow (Liu et al. 2009)
+type: object
+additionalProperties: false
+definitions:
+  values:
+    description: numbers and {start, stop, step} ranges (stop included)
+    type: array
+    minItems: 1
+    items:
+      oneOf:
+        - type: number
+          exclusiveMinimum: 0
+        - type: object
+          additionalProperties: false
+          required: [start, stop, step]
+          properties:
+            start: {type: number, exclusiveMinimum: 0}
+            stop: {type: number, exclusiveMinimum: 0}
+            step: {type: number, exclusiveMinimum: 0}
+properties:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9._-]+$"
+    default: liu2009-train-bridge
+    description: name of the archive and of the dataset
+  train:
+    type: string
+    default: config/trains/etr500y.yaml
+    description: train YAML file of the reference train
+  bridge:
+    type: string
+    default: config/bridges/liu2009.yaml
+    description: bridge YAML file
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.001,
+           description: Newmark time step (s)}
+      free_time: {type: number, minimum: 0, maximum: 60, default: 1.0,
+                  description: free vibration after the last axle leaves (s)}
+      n_modes: {type: [integer, "null"], minimum: 1, maximum: 500, default: null,
+                description: bridge modes; null for the Eurocode rule}
+      convective: {type: boolean, default: true}
+      keep_damping_ratio: {type: boolean, default: true}
+  reference:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0}
+      zeta: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.02}
+  alpha_grid:
+    $ref: "#/definitions/values"
+    description: a place for a YAML anchor; not used by itself
+  studies:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [models, sweep]
+      properties:
+        models:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [moving, a, b, c]}
+        train: {type: string, description: "train file of this study (default: the top-level train)"}
+        sweep:
+          type: object
+          minProperties: 1
+          additionalProperties: false
+          properties:
+            alpha: {$ref: "#/definitions/values"}
+            speed_kmh: {$ref: "#/definitions/values"}
+            kappa: {$ref: "#/definitions/values"}
+            gamma: {$ref: "#/definitions/values"}
+            ei_factor: {$ref: "#/definitions/values"}
+            zeta:
+              type: array
+              minItems: 1
+              items: {type: number, minimum: 0, exclusiveMaximum: 1}
+  archive:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      include_points: {type: boolean, default: false}
+required: [studies]

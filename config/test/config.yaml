@@ -1,0 +1,39 @@
+# A tiny configuration for the tests: every study and figure, a handful of points.
+name: liu2009-train-bridge-test
+train: config/trains/etr500y.yaml
+bridge: config/bridges/liu2009.yaml
+simulation:
+  dt: 0.002
+  free_time: 0.5
+reference:
+  alpha: 1.0
+  zeta: 0.02
+studies:
+  speed:
+    models: [moving, a, b, c]
+    sweep:
+      alpha: [0.5, 1.0]
+  kappa:
+    models: [moving, c]
+    sweep:
+      kappa: [0.1, 1.2]
+  gamma:
+    models: [moving, c]
+    sweep:
+      gamma: [0.5, 3.0]
+  stiffness:
+    models: [moving, c]
+    sweep:
+      ei_factor: [0.5, 1.0]
+      alpha: [1.0]
+  damping:
+    models: [moving, c]
+    sweep:
+      zeta: [0.01, 0.02]
+  pivot:
+    models: [moving, c]
+    train: config/trains/etr500y_pivot14.45.yaml
+    sweep:
+      alpha: [1.0]
+archive:
+  include_points: true

@@ -1,0 +1,127 @@
+"""Parametric studies as data: expand a study's sweep into named parameter points.
+
+A study (config ``studies.<name>``) lists load models and a sweep: parameter -> values,
+where values are numbers and ``{start, stop, step}`` ranges (stop included). The cartesian
+product of the sweep, on top of the reference case, gives the study's points. A point is
+named by every parameter it fixes, in a fixed order and a fixed number format, so the same
+physical case has the same name (and file) in every study that uses it.
+
+Light on purpose (no numpy): the workflow imports it while it parses.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from trainbridge.errors import InputError
+
+#: Parameters a study may sweep, in the order they appear in a point name.
+PARAMETERS = ("alpha", "speed_kmh", "kappa", "gamma", "ei_factor", "zeta")
+_TAGS = {"alpha": "a", "speed_kmh": "v", "kappa": "k", "gamma": "g", "ei_factor": "ei",
+         "zeta": "z"}  # fmt: skip
+#: Decimal places kept for parameter values (values are rounded to this on expansion).
+DECIMALS = 6
+MODEL_ORDER = ("moving", "a", "b", "c")
+
+
+def fmt(value: float) -> str:
+    """Stable text of a parameter value: 1.0 -> '1', 0.995 -> '0.995', 0.1+0.2 -> '0.3'."""
+    text = f"{round(float(value), DECIMALS):.{DECIMALS}f}".rstrip("0").rstrip(".")
+    return "0" if text in ("", "-0") else text
+
+
+def expand_values(spec: list[Any], where: str) -> list[float]:
+    """Numbers and {start, stop, step} ranges -> sorted unique values, rounded."""
+    values: set[float] = set()
+    for item in spec:
+        if isinstance(item, dict):
+            start, stop, step = item["start"], item["stop"], item["step"]
+            if step <= 0 or stop < start:
+                raise InputError(f"{where}: range needs step > 0 and stop >= start, got {item}")
+            n = round((stop - start) / step)
+            if abs(start + n * step - stop) > 1e-9 * max(1.0, abs(stop)):
+                raise InputError(f"{where}: range {item} does not end on stop")
+            values.update(round(start + i * step, DECIMALS) for i in range(n + 1))
+        else:
+            values.add(round(float(item), DECIMALS))
+    if not values:
+        raise InputError(f"{where}: no values")
+    return sorted(values)
+
+
+@dataclass(frozen=True)
+class Point:
+    """One parameter point: the simulation parameters and the train's tag ('' = default)."""
+
+    params: tuple[tuple[str, float], ...]
+    train: str
+    models: tuple[str, ...] = field(default=(), compare=False)
+
+    @property
+    def name(self) -> str:
+        d = dict(self.params)
+        parts = [f"{_TAGS[p]}{fmt(d[p])}" for p in PARAMETERS if p in d]
+        return "_".join(parts) + (f"_t-{self.train}" if self.train else "")
+
+    def cli_args(self) -> list[str]:
+        """The point's parameters as `trainbridge simulate` options."""
+        out = []
+        for key, value in self.params:
+            out += [f"--{key.replace('_', '-')}", fmt(value)]
+        return out
+
+
+@dataclass(frozen=True)
+class Study:
+    """A study: models x the cartesian product of its sweep."""
+
+    name: str
+    models: tuple[str, ...]
+    sweep: dict[str, list[float]]
+    points: dict[tuple[float, ...], Point]  # sweep values (in sweep order) -> point
+    train: str
+
+    @property
+    def dims(self) -> list[str]:
+        return list(self.sweep)
+
+
+def build_studies(config: dict[str, Any], train_tags: dict[str, str]) -> dict[str, Study]:
+    """Every study of a validated config; `train_tags` maps train files to name tags
+    ('' for the default train)."""
+    reference = {k: float(v) for k, v in config["reference"].items() if v is not None}
+    studies = {}
+    for name, spec in config["studies"].items():
+        where = f"config: studies.{name}"
+        models = tuple(m for m in MODEL_ORDER if m in spec["models"])
+        sweep = {p: expand_values(v, f"{where}.sweep.{p}") for p, v in spec["sweep"].items()}
+        if "alpha" in sweep and "speed_kmh" in sweep:
+            raise InputError(f"{where}.sweep: give 'alpha' or 'speed_kmh', not both")
+        train = spec.get("train") or config["train"]
+        tag = train_tags[train]
+        points = {}
+        for combo in itertools.product(*sweep.values()):
+            params = dict(reference)
+            if "speed_kmh" in sweep:
+                params.pop("alpha", None)
+            params.update(zip(sweep, combo, strict=True))
+            ordered = tuple((p, params[p]) for p in PARAMETERS if p in params)
+            points[combo] = Point(ordered, tag, models)
+        studies[name] = Study(name, models, sweep, points, train)
+    return studies
+
+
+def merge_points(points: Iterable[Point]) -> dict[str, Point]:
+    """Every distinct point (by name), with the union of the models it needs, by name."""
+    merged: dict[str, set[str]] = {}
+    first: dict[str, Point] = {}
+    for point in points:
+        first.setdefault(point.name, point)
+        merged.setdefault(point.name, set()).update(point.models)
+    return {
+        name: Point(p.params, p.train, tuple(m for m in MODEL_ORDER if m in merged[name]))
+        for name, p in sorted(first.items())
+    }

@@ -1,0 +1,159 @@
+# Study expansion, point names, the code version and the figure catalogue.
+
+import hashlib
+import sys
+from importlib.util import find_spec
+from pathlib import Path
+
+from trainbridge.errors import InputError
+from trainbridge.studies import Point, build_studies, merge_points
+
+PYTHON = sys.executable
+
+
+def _check_files(cfg):
+    """Train and bridge files exist and are valid, before any job starts."""
+    from trainbridge.bridge import Bridge
+    from trainbridge.train import Train
+
+    trains = {cfg["train"]}
+    trains |= {s["train"] for s in cfg["studies"].values() if s.get("train")}
+    try:
+        Bridge.from_file(cfg["bridge"])
+        for path in sorted(trains):
+            Train.from_file(path)
+    except InputError as exc:
+        raise ValueError(f"config: {exc}") from None
+    return {t: "" if t == cfg["train"] else Path(t).stem for t in trains}
+
+
+def _code_version():
+    """Hash of the simulation core's source and data: a change reruns the simulations.
+
+    Snakemake does not look inside imported modules, so this hash is a parameter of the
+    simulation rule; plotting code is separate (workflow/scripts) and reruns figures only.
+    """
+    root = Path(find_spec("trainbridge").origin).parent
+    digest = hashlib.sha256()
+    files = sorted(root.glob("*.py")) + sorted(root.glob("data/*.yaml"))
+    for path in files:
+        if path.name == "studies.py":  # names points; does not change their numbers
+            continue
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+TRAIN_TAGS = _check_files(config)
+TRAIN_FILES = {tag: path for path, tag in TRAIN_TAGS.items()}
+try:
+    STUDIES = build_studies(config, TRAIN_TAGS)
+except InputError as exc:
+    raise ValueError(str(exc)) from None
+REFERENCE_POINT = Point(
+    tuple((k, float(v)) for k, v in sorted(config["reference"].items())), "", ("moving", "c")
+)
+POINTS = merge_points(
+    [p for study in STUDIES.values() for p in study.points.values()] + [REFERENCE_POINT]
+)
+CODE_VERSION = _code_version()
+
+
+def _validate_points():
+    """Every point's parameters pass the core's checks before any job starts."""
+    from trainbridge.simulation import SimulationParameters  # noqa: F401 (light import)
+
+    sim = config["simulation"]
+    for point in POINTS.values():
+        for model in point.models:
+            try:
+                SimulationParameters(model=model, dt=sim["dt"], free_time=sim["free_time"],
+                                     n_modes=sim["n_modes"], **dict(point.params))
+            except InputError as exc:
+                raise ValueError(f"config: point {point.name}: {exc}") from None
+
+
+def point_file(point):
+    return f"results/points/{point.name}.nc"
+
+
+def sim_args(wildcards):
+    """`trainbridge simulate` options of one point (model list, parameters, settings)."""
+    point = POINTS[wildcards.point]
+    sim = config["simulation"]
+    args = ["--model", ",".join(point.models), *point.cli_args()]
+    args += ["--dt", str(sim["dt"]), "--free-time", str(sim["free_time"])]
+    if sim["n_modes"] is not None:
+        args += ["--n-modes", str(sim["n_modes"])]
+    if not sim["convective"]:
+        args.append("--no-convective")
+    if not sim["keep_damping_ratio"]:
+        args.append("--fixed-damping")
+    args += ["--train", TRAIN_FILES[point.train], "--bridge", config["bridge"]]
+    return " ".join(args)
+
+
+PAPER = "Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib. 325, 240-251"
+_LINES = (
+    "for the moving load model (solid black line), vehicle model a (solid gray line), "
+    "vehicle model b (dashed black line) and vehicle model c (dashed gray line)."
+)
+FIGURES = {
+    "fig03_daf_alpha": dict(
+        studies=["speed"], var="daf_u",
+        caption="The dynamic amplification factor DAFu as a function of the dimensionless "
+        "speed parameter alpha " + _LINES),
+    "fig04_amax_alpha": dict(
+        studies=["speed"], var="a_max",
+        caption="Maximum vertical acceleration at mid-span as a function of the dimensionless "
+        "speed parameter alpha " + _LINES),
+    "fig05_acc_time_spectrum": dict(
+        studies=[], var="a_mid_filtered",
+        caption="(a) Time history and (b) frequency content of the acceleration at mid-span "
+        "of the moving load model (dashed gray line) and vehicle model c (solid black line), "
+        "at alpha = 1; the first bending frequency f_b is marked."),
+    "fig06_daf_kappa": dict(
+        studies=["kappa"], var="daf_u",
+        caption="The dynamic amplification factor DAFu at resonant speed as a function of the "
+        "dimensionless frequency parameter kappa " + _LINES),
+    "fig07_amax_kappa": dict(
+        studies=["kappa"], var="a_max",
+        caption="Maximum vertical acceleration at mid-span at resonant speed versus "
+        "dimensionless frequency parameter kappa " + _LINES),
+    "fig08_daf_gamma": dict(
+        studies=["gamma"], var="daf_u",
+        caption="The dynamic amplification factor DAFu at resonant speed as a function of the "
+        "dimensionless mass parameter gamma " + _LINES),
+    "fig09_amax_gamma": dict(
+        studies=["gamma"], var="a_max",
+        caption="Maximum vertical acceleration at mid-span at resonant speed as a function of "
+        "the dimensionless mass parameter gamma " + _LINES),
+    "fig10_daf_alpha_ei": dict(
+        studies=["stiffness"], var="daf_u",
+        caption="The dynamic amplification factor DAFu as a function of the speed parameter "
+        "alpha for the moving load model (solid line) and vehicle model c (dashed line) with "
+        "a bending stiffness for the bridge of 1.0EI (black line), 0.5EI (thin gray line), "
+        "and 2.0EI (thick gray line)."),
+    "fig11_amax_alpha_ei": dict(
+        studies=["stiffness"], var="a_max",
+        caption="Maximum vertical acceleration at mid-span as a function of the speed "
+        "parameter alpha for the moving load model (solid line) and vehicle model c (dashed "
+        "line) with a bending stiffness for the bridge of 1.0EI (black line), 0.5EI (thin "
+        "gray line), and 2.0EI (thick gray line)."),
+    "fig12_daf_zeta": dict(
+        studies=["damping"], var="daf_u",
+        caption="The dynamic amplification factor DAFu as a function of the damping ratio "
+        "zeta " + _LINES),
+    "fig13_amax_zeta": dict(
+        studies=["damping"], var="a_max",
+        caption="Maximum vertical acceleration at mid-span as a function of the damping ratio "
+        "zeta " + _LINES),
+    "figS1_pivot_sensitivity": dict(
+        studies=["speed", "pivot"], var="a_max",
+        caption="Not in the paper (REPRODUCTION-NOTES 9): DAFu and maximum mid-span "
+        "acceleration versus alpha for passenger-car bogie pivots of 19.0 m (black, the "
+        "default) and 14.45 m (gray); moving load solid, vehicle model c dashed."),
+}  # fmt: skip
+FIGURES = {k: v for k, v in FIGURES.items() if all(s in STUDIES for s in v["studies"])}
+FIGURES["fig05_acc_time_spectrum"]["point"] = REFERENCE_POINT.name
+
+_validate_points()

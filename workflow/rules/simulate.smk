@@ -1,0 +1,17 @@
+# One job per parameter point: every load model the studies need there, one NetCDF file.
+
+
+rule simulate_point:
+    output:
+        "results/points/{point}.nc",
+    log:
+        "results/logs/points/{point}.log",
+    params:
+        args=sim_args,
+        code_version=CODE_VERSION,
+    wildcard_constraints:
+        point="[A-Za-z0-9._-]+",
+    shell:
+        "{PYTHON} -m trainbridge simulate {params.args} --out {output}"
+        " --attr code_version={params.code_version} --attr point={wildcards.point}"
+        " > {log} 2>&1"

@@ -1,0 +1,87 @@
+"""Pack the study datasets, tables, figures and provenance into one citable tar.gz.
+
+Snakemake `script:` job (rule archive). The archive holds <name>-<version>/ with
+studies/, tables/, figures/, points/, config.yaml (the resolved config), pip-freeze.txt,
+metadata.json and SHA256SUMS (of every other member); see workflow/scripts/rebuild.py.
+"""
+
+
+import datetime as dt
+import hashlib
+import io
+import json
+import subprocess
+import sys
+import tarfile
+from pathlib import Path
+
+import yaml
+
+LICENSE = "MIT (code); CC-BY-4.0 (data, tables and figures)"
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                             check=True, timeout=10)  # fmt: skip
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()  # fmt: skip
+        return out.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def build(groups: dict[str, list[str]], out: str, *, name: str, version: str, paper: str,
+          config: dict, figures: dict) -> None:  # fmt: skip
+    """Write the archive to `out` (atomically: a temporary name, then a rename)."""
+    root = Path(out).name.removesuffix(".tar.gz")
+    members: dict[str, bytes] = {}
+    for group, files in groups.items():
+        for f in files:
+            members[f"{group}/{Path(f).name}"] = Path(f).read_bytes()
+    members["config.yaml"] = yaml.safe_dump(config, sort_keys=False).encode()
+    freeze = subprocess.run([sys.executable, "-m", "pip", "freeze"], capture_output=True,
+                            text=True, check=True).stdout  # fmt: skip
+    members["pip-freeze.txt"] = freeze.encode()
+    metadata = {
+        "title": "Train-bridge interaction: reproduction of Liu et al. (2009)",
+        "name": name,
+        "version": version,
+        "reference": paper,
+        "doi": "10.1016/j.jsv.2009.03.021",
+        "git_commit": _git_commit(),
+        "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+        "license": LICENSE,
+        "python": sys.version.split()[0],
+        "figures": figures,
+        "train": config["train"],
+        "bridge": config["bridge"],
+        "rebuild": "python workflow/scripts/rebuild.py ARCHIVE --out DIR",
+    }
+    members["metadata.json"] = (json.dumps(metadata, indent=2) + "\n").encode()
+    sums = "".join(f"{hashlib.sha256(data).hexdigest()}  {path}\n"
+                   for path, data in sorted(members.items()))  # fmt: skip
+    members["SHA256SUMS"] = sums.encode()
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(out).with_name(Path(out).name + ".tmp")
+    with tarfile.open(tmp, "w:gz") as tar:
+        for path, data in sorted(members.items()):
+            info = tarfile.TarInfo(f"{root}/{path}")
+            info.size = len(data)
+            info.mtime = 0
+            tar.addfile(info, io.BytesIO(data))
+    tmp.replace(out)
+
+
+def main(smk) -> None:
+    groups = {g: list(smk.input[g]) for g in ("studies", "tables", "figures", "points", "inputs")}
+    build(groups, smk.output[0], name=smk.config["name"], version=smk.params.version,
+          paper=smk.params.paper, config=dict(smk.config),
+          figures=dict(smk.params.figures))  # fmt: skip
+    print(f"wrote {smk.output[0]}")
+
+
+if "snakemake" in globals():
+    with open(snakemake.log[0], "w") as log:  # noqa: F821
+        sys.stdout = sys.stderr = log
+        main(snakemake)  # noqa: F821

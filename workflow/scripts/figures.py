@@ -1,0 +1,171 @@
+"""The paper's figures: one drawing function per figure, registered in DRAW.
+
+Snakemake `script:` job (rule figure), and importable: workflow/scripts/rebuild.py redraws
+the figures of an archive with the same functions. Inputs are study datasets (NetCDF) and,
+for figure 5, the reference point's time histories.
+"""
+
+
+import sys
+import textwrap
+from collections.abc import Callable
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+# the paper's line conventions, distinguishable in print
+STYLE = {
+    "moving": dict(color="black", linestyle="-", label="moving load"),
+    "a": dict(color="0.55", linestyle="-", label="vehicle model a"),
+    "b": dict(color="black", linestyle="--", label="vehicle model b"),
+    "c": dict(color="0.55", linestyle="--", label="vehicle model c"),
+}
+LABELS = {
+    "daf_u": r"DAF$_u$ [-]",
+    "a_max": r"max. acceleration at mid-span [m/s$^2$]",
+    "alpha": r"speed parameter $\alpha$ [-]",
+    "kappa": r"frequency parameter $\kappa$ [-]",
+    "gamma": r"mass parameter $\gamma$ [-]",
+    "zeta": r"damping ratio $\zeta$ [%]",
+}
+EI_STYLE = {0.5: dict(color="0.6", linewidth=0.9), 1.0: dict(color="black", linewidth=1.4),
+            2.0: dict(color="0.6", linewidth=2.6)}  # fmt: skip
+
+
+def _new(n_axes: int = 1, width: float = 6.0, height: float = 4.2):
+    fig, axes = plt.subplots(1, n_axes, figsize=(width * n_axes ** 0.8, height), squeeze=False)
+    return fig, list(axes[0])
+
+
+def _finish(fig, out: dict[str, str], caption: str) -> None:
+    fig.text(0.01, 0.005, "\n".join(textwrap.wrap(caption, 130)), fontsize=6.5, va="bottom",
+             ha="left", color="0.25")  # fmt: skip
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    for path in out.values():
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def _sweep(ax, ds: xr.Dataset, var: str, dim: str, scale: float = 1.0) -> None:
+    for model in ds.model.values:
+        ax.plot(ds[dim] * scale, ds[var].sel(model=model), **STYLE[str(model)])
+    ax.set_xlabel(LABELS[dim])
+    ax.set_ylabel(LABELS[var])
+    ax.grid(True, color="0.9", linewidth=0.6)
+    ax.legend(frameon=False, fontsize=8)
+
+
+def _one_sweep(dim: str, var: str, scale: float = 1.0) -> Callable:
+    def draw(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+        (path,) = inputs.values()
+        with xr.open_dataset(path) as ds:
+            fig, (ax,) = _new()
+            _sweep(ax, ds, var, dim, scale)
+            _finish(fig, out, caption)
+
+    draw.__doc__ = f"{var} of every load model against {dim}."
+    return draw
+
+
+def draw_stiffness(var: str) -> Callable:
+    def draw(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+        with xr.open_dataset(inputs["stiffness"]) as ds:
+            fig, (ax,) = _new()
+            for ei in ds.ei_factor.values:
+                for model, ls in (("moving", "-"), ("c", "--")):
+                    if model not in ds.model:
+                        continue
+                    ax.plot(ds.alpha, ds[var].sel(model=model, ei_factor=ei), linestyle=ls,
+                            label=f"{STYLE[model]['label']}, {ei:g} EI",
+                            **EI_STYLE.get(float(ei), {"color": "C0"}))  # fmt: skip
+            ax.set_xlabel(LABELS["alpha"])
+            ax.set_ylabel(LABELS[var])
+            ax.grid(True, color="0.9", linewidth=0.6)
+            ax.legend(frameon=False, fontsize=7)
+            _finish(fig, out, caption)
+
+    draw.__doc__ = f"{var} against alpha for 0.5, 1 and 2 EI (figures 10-11)."
+    return draw
+
+
+def draw_fig05(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure 5: filtered mid-span acceleration and its spectrum at alpha = 1."""
+    from trainbridge.postprocess import spectrum
+
+    with xr.open_dataset(inputs["point"]) as ds:
+        fig, (ax_t, ax_f) = _new(2, width=5.0)
+        dt = float(ds.attrs["dt"])
+        styles = {"moving": dict(color="0.55", linestyle="--", label="moving load"),
+                  "c": dict(color="black", linestyle="-", label="vehicle model c")}  # fmt: skip
+        for model in ("moving", "c"):
+            acc = ds.a_mid_filtered.sel(model=model).values
+            ax_t.plot(ds.time, acc, linewidth=0.8, **styles[model])
+            freq, amp = spectrum(acc, dt)
+            keep = freq <= 20.0
+            ax_f.plot(freq[keep], amp[keep], linewidth=1.0, **styles[model])
+        f_b = float(ds.f_b)
+        ax_f.axvline(f_b, color="0.3", linewidth=0.6, linestyle=":")
+        ax_f.annotate(f"$f_b$ = {f_b:.2f} Hz", (f_b, ax_f.get_ylim()[1] * 0.95),
+                      xytext=(6, 0), textcoords="offset points", fontsize=8)  # fmt: skip
+        ax_t.set_xlabel("time [s]")
+        ax_t.set_ylabel(r"acceleration at mid-span [m/s$^2$]")
+        ax_f.set_xlabel("frequency [Hz]")
+        ax_f.set_ylabel(r"Fourier amplitude [m/s$^2$/Hz]")
+        ax_t.set_title("(a)", fontsize=9)
+        ax_f.set_title("(b)", fontsize=9)
+        for ax in (ax_t, ax_f):
+            ax.grid(True, color="0.9", linewidth=0.6)
+            ax.legend(frameon=False, fontsize=8)
+        _finish(fig, out, caption)
+
+
+def draw_pivot(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure S1: sensitivity of DAF_u and a_max to the passenger-car pivot distance."""
+    with xr.open_dataset(inputs["speed"]) as ref, xr.open_dataset(inputs["pivot"]) as alt:
+        fig, axes = _new(2, width=5.0)
+        for ax, var in zip(axes, ("daf_u", "a_max"), strict=True):
+            for ds, color, tag in ((ref, "black", "19.0 m"), (alt, "0.55", "14.45 m")):
+                for model, ls in (("moving", "-"), ("c", "--")):
+                    if model in ds.model:
+                        ax.plot(ds.alpha, ds[var].sel(model=model), color=color, linestyle=ls,
+                                label=f"{STYLE[model]['label']}, pivots {tag}")  # fmt: skip
+            ax.set_xlabel(LABELS["alpha"])
+            ax.set_ylabel(LABELS[var])
+            ax.grid(True, color="0.9", linewidth=0.6)
+            ax.legend(frameon=False, fontsize=7)
+        _finish(fig, out, caption)
+
+
+DRAW: dict[str, Callable] = {
+    "fig03_daf_alpha": _one_sweep("alpha", "daf_u"),
+    "fig04_amax_alpha": _one_sweep("alpha", "a_max"),
+    "fig05_acc_time_spectrum": draw_fig05,
+    "fig06_daf_kappa": _one_sweep("kappa", "daf_u"),
+    "fig07_amax_kappa": _one_sweep("kappa", "a_max"),
+    "fig08_daf_gamma": _one_sweep("gamma", "daf_u"),
+    "fig09_amax_gamma": _one_sweep("gamma", "a_max"),
+    "fig10_daf_alpha_ei": draw_stiffness("daf_u"),
+    "fig11_amax_alpha_ei": draw_stiffness("a_max"),
+    "fig12_daf_zeta": _one_sweep("zeta", "daf_u", scale=100.0),
+    "fig13_amax_zeta": _one_sweep("zeta", "a_max", scale=100.0),
+    "figS1_pivot_sensitivity": draw_pivot,
+}
+
+
+def draw(name: str, inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Draw figure `name` from its inputs into the output paths (pdf, png)."""
+    DRAW[name](inputs, out, caption)
+
+
+if "snakemake" in globals():
+    smk = snakemake  # noqa: F821
+    with open(smk.log[0], "w") as log:
+        sys.stdout = sys.stderr = log
+        draw(smk.wildcards.fig, dict(smk.input.items()), dict(smk.output.items()),
+             smk.params.caption)  # fmt: skip

@@ -1,0 +1,79 @@
+"""Rebuild the figures and tables of an archive, without running any simulation.
+
+    python workflow/scripts/rebuild.py results/archive/NAME-VERSION.tar.gz --out DIR
+
+Extracts the archive into DIR, verifies every member against SHA256SUMS (a mismatch stops
+with an error naming the file), then redraws every figure and table from the archived study
+datasets with the same functions the workflow uses, into DIR/<name>-<version>/rebuilt/.
+"""
+
+
+import argparse
+import hashlib
+import json
+import sys
+import tarfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import figures  # noqa: E402
+import tables  # noqa: E402
+
+
+def verify(root: Path) -> int:
+    """Check SHA256SUMS; return the number of files verified."""
+    lines = (root / "SHA256SUMS").read_text().splitlines()
+    for line in lines:
+        digest, name = line.split("  ", 1)
+        data = (root / name).read_bytes()
+        if hashlib.sha256(data).hexdigest() != digest:
+            raise SystemExit(f"rebuild: checksum mismatch for {name}: the archive is damaged")
+    listed = {line.split("  ", 1)[1] for line in lines}
+    present = {str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()}
+    extra = present - listed - {"SHA256SUMS"}
+    if extra:
+        raise SystemExit(f"rebuild: files not in SHA256SUMS: {', '.join(sorted(extra))}")
+    return len(lines)
+
+
+def rebuild(archive: str, out: str) -> Path:
+    with tarfile.open(archive) as tar:
+        tar.extractall(out, filter="data")
+        top = {Path(m.name).parts[0] for m in tar.getmembers()}
+    (root,) = (Path(out) / t for t in top)
+    n = verify(root)
+    meta = json.loads((root / "metadata.json").read_text())
+    target = root / "rebuilt"
+    for name, spec in meta["figures"].items():
+        inputs = {s: str(root / "studies" / f"{s}.nc") for s in spec["studies"]}
+        if "point" in spec:
+            inputs["point"] = str(root / "points" / f"{spec['point']}.nc")
+        outs = {ext: str(target / "figures" / f"{name}.{ext}") for ext in ("pdf", "png")}
+        figures.draw(name, inputs, outs, spec["caption"])
+    config = (root / "config.yaml").read_text()
+    (target / "tables").mkdir(parents=True, exist_ok=True)
+    studies = {p.stem: str(p) for p in sorted((root / "studies").glob("*.nc"))}
+    (target / "tables" / "claims.md").write_text(tables.claims(studies))
+    train, bridge = (root / "inputs" / Path(meta[k]).name for k in ("train", "bridge"))
+    df = tables.table1(str(train), str(bridge))
+    (target / "tables" / "table1.csv").write_text(df.to_csv(index=False, float_format="%.8g"))
+    (target / "tables" / "table1.md").write_text(tables.table1_markdown(df))
+    (target / "config.yaml").write_text(config)
+    print(f"verified {n} files; rebuilt {len(meta['figures'])} figures, table1 and claims "
+          f"in {target}")  # fmt: skip
+    return target
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("archive")
+    ap.add_argument("--out", required=True, help="folder to extract and rebuild into")
+    args = ap.parse_args()
+    if not Path(args.archive).is_file():
+        raise SystemExit(f"rebuild: archive '{args.archive}' not found")
+    rebuild(args.archive, args.out)
+
+
+if __name__ == "__main__":
+    main()

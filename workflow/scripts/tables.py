@@ -1,0 +1,209 @@
+"""Table 1 (with the derived quantities of section 3) and the claims table.
+
+Snakemake `script:` job (rules table1 and claims); `table1()` and `claims()` are plain
+functions, reused by workflow/scripts/rebuild.py. Every number is computed here, from the
+data files and the study datasets, never typed in.
+"""
+
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+PAPER = "Liu, Reynders, De Roeck, Lombaert (2009)"
+
+
+def table1(train_file: str, bridge_file: str) -> pd.DataFrame:
+    """Table 1 of the paper plus the derived quantities, one row per quantity."""
+    from trainbridge.bridge import Bridge
+    from trainbridge.train import Train
+
+    train, bridge = Train.from_file(train_file), Bridge.from_file(bridge_file)
+    names = list(train.vehicles)
+    rows = []
+    items = [
+        ("Mass of the car body", "M2", "kg", "car_body_mass"),
+        ("Mass of the bogie", "M1", "kg", "bogie_mass"),
+        ("Mass of the wheel set", "Mw", "kg", "wheelset_mass"),
+        ("Vertical stiffness of the primary suspension", "Kv", "N/m", "primary_stiffness"),
+        ("Vertical damping of the primary suspension", "Cv", "N s/m", "primary_damping"),
+        ("Vertical stiffness of the secondary suspension", "Kvv", "N/m",
+         "secondary_stiffness"),
+        ("Vertical damping of the secondary suspension", "Cvv", "N s/m", "secondary_damping"),
+        ("Carriage length", "d", "m", "length"),
+        ("Bogie pivot distance (not in the paper)", "p", "m", "bogie_pivot_distance"),
+        ("Bogie wheelbase (not in the paper)", "b", "m", "bogie_wheelbase"),
+    ]  # fmt: skip
+    for label, symbol, unit, attr in items:
+        rows.append({"quantity": label, "symbol": symbol, "unit": unit,
+                     **{n: getattr(train.vehicles[n], attr) for n in names}})  # fmt: skip
+    derived = [
+        ("Static axle load (g = %g m/s2)" % train.g, "F_G", "kN",
+         lambda v: v.axle_load(train.g) / 1e3),
+        ("Car-body frequency, eq. (10)", "f_vc", "Hz", lambda v: v.f_vc),
+        ("Bogie frequency, eq. (11)", "f_vb", "Hz", lambda v: v.f_vb),
+    ]  # fmt: skip
+    for label, symbol, unit, fn in derived:
+        rows.append({"quantity": label, "symbol": symbol, "unit": unit,
+                     **{n: fn(train.vehicles[n]) for n in names}})  # fmt: skip
+    v_crit = train.critical_speed(bridge)
+    scalars = [
+        ("Fundamental bridge frequency", "f_b", "Hz", bridge.f1),
+        ("Train mass (car bodies and bogies)", "M_v", "kg", train.total_mass),
+        ("Bridge mass", "M_b", "kg", bridge.mass),
+        ("Frequency ratio f_vb / f_b, eq. (13)", "kappa", "-", train.kappa(bridge)),
+        ("Mass ratio M_v / M_b, eq. (14)", "gamma", "-", train.gamma(bridge)),
+        ("Critical speed f_b d (alpha = 1), eq. (12)", "v_crit", "m/s", v_crit),
+        ("Critical speed", "v_crit", "km/h", v_crit * 3.6),
+    ]
+    for label, symbol, unit, value in scalars:
+        rows.append({"quantity": label, "symbol": symbol, "unit": unit, "value": value})
+    return pd.DataFrame(rows)
+
+
+def table1_markdown(df: pd.DataFrame) -> str:
+    vehicles = [c for c in df.columns if c not in ("quantity", "symbol", "unit", "value")]
+    per_vehicle = df[df["value"].isna()] if "value" in df else df
+    scalars = df[df["value"].notna()] if "value" in df else df.iloc[0:0]
+
+    def num(x: float) -> str:
+        return f"{x:,.0f}" if abs(x) >= 1000 else f"{x:.4g}"
+
+    lines = [f"# Table 1: ETR500Y dynamic characteristics ({PAPER}) and derived quantities", "",
+             "Stiffness and damping in N/m and N s/m: the paper's kN/m and kN s/m is a "
+             "misprint (REPRODUCTION-NOTES 1).", "",
+             "| item | symbol | unit | " + " | ".join(vehicles) + " |",
+             "|---|---|---|" + "---:|" * len(vehicles)]  # fmt: skip
+    for _, r in per_vehicle.iterrows():
+        cells = " | ".join(num(r[v]) for v in vehicles)
+        lines.append(f"| {r['quantity']} | {r['symbol']} | {r['unit']} | {cells} |")
+    lines += ["", "| derived quantity | symbol | unit | value |", "|---|---|---|---:|"]
+    for _, r in scalars.iterrows():
+        lines.append(f"| {r['quantity']} | {r['symbol']} | {r['unit']} | {r['value']:.6g} |")
+    return "\n".join(lines) + "\n"
+
+
+def _red(ds: xr.Dataset, var: str, **sel) -> float:
+    """Reduction 1 - c / moving of `var` at `sel`, in percent."""
+    c, m = float(ds[var].sel(model="c", **sel)), float(ds[var].sel(model="moving", **sel))
+    return 100.0 * (1.0 - c / m)
+
+
+def _nearest(ds: xr.Dataset, dim: str, value: float) -> float:
+    return float(ds[dim].sel({dim: value}, method="nearest"))
+
+
+def claims(studies: dict[str, str]) -> str:
+    """The claims of REPRODUCTION-NOTES 8: the paper's statement and this pipeline's numbers."""
+    ds = {k: xr.load_dataset(v) for k, v in studies.items()}
+    out = [f"# Claims of {PAPER}, confronted with this pipeline", "",
+           "Reduction = 1 - (vehicle model c) / (moving load), at the stated parameter. "
+           "Every number below is computed from results/studies/*.nc.", ""]  # fmt: skip
+
+    def claim(n: int, title: str, paper: str, ours: list[str], verdict: str) -> None:
+        out.extend([f"## {n}. {title}", "", f"- **Paper:** {paper}",
+                    *[f"- **Computed:** {line}" for line in ours], f"- **Verdict:** {verdict}",
+                    ""])  # fmt: skip
+
+    s = ds["speed"]
+    peaks = {m: float(s.alpha[int(s.daf_u.sel(model=m).argmax())]) for m in s.model.values}
+    peaks_a = {m: float(s.alpha[int(s.a_max.sel(model=m).argmax())]) for m in s.model.values}
+    off = max(abs(v - 1) for v in [*peaks.values(), *peaks_a.values()])
+    claim(1, "The peak response is at alpha = 1",
+          "the dynamic amplification attains its maximum at the critical speed (alpha = 1).",
+          ["alpha of max DAF_u: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks.items()),
+           "alpha of max a_max: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks_a.items())],
+          f"{'agrees' if off <= 0.05 else 'differs'}: peaks within {off:.3f} of alpha = 1 "
+          f"(sweep grid {np.min(np.diff(s.alpha.values)) if s.sizes['alpha'] > 1 else 0:.3f})")
+
+    a1 = _nearest(s, "alpha", 1.0)
+    ru, ra = _red(s, "daf_u", alpha=a1), _red(s, "a_max", alpha=a1)
+    pu = 100 * (1 - float(s.daf_u.sel(model="c").max()) / float(s.daf_u.sel(model="moving").max()))
+    pa = 100 * (1 - float(s.a_max.sel(model="c").max()) / float(s.a_max.sel(model="moving").max()))
+    claim(2, "Near alpha = 1 interaction lowers the response, more for acceleration",
+          "interaction gives a lower response near the critical speed; the reduction is larger "
+          "for the mid-span acceleration than for the displacement.",
+          [f"at alpha = {a1:g}: DAF_u reduced {ru:.1f} %, a_max reduced {ra:.1f} %",
+           f"peak over the sweep: DAF_u reduced {pu:.1f} %, a_max reduced {pa:.1f} %"],
+          "agrees" if (ra > ru > 0 and pa > pu > 0) else "differs")
+
+    k = ds["kappa"]
+    red_k = np.array([_red(k, "a_max", kappa=v) for v in k.kappa.values])
+    red_ku = np.array([_red(k, "daf_u", kappa=v) for v in k.kappa.values])
+    k_best = float(k.kappa[int(np.argmax(red_k))])
+    k_best_u = float(k.kappa[int(np.argmax(red_ku))])
+    k0 = float(k.kappa[0])
+    claim(3, "Small kappa: moving load suffices; largest reduction at kappa slightly above 1",
+          "for kappa much smaller than one a moving load model suffices; the largest reduction "
+          "is found when the vehicle frequency is slightly larger than the bridge frequency.",
+          [f"at kappa = {k0:g}: a_max reduced {red_k[0]:.1f} %, DAF_u reduced {red_ku[0]:.1f} %",
+           f"largest a_max reduction {red_k.max():.1f} % at kappa = {k_best:g}; "
+           f"largest DAF_u reduction {red_ku.max():.1f} % at kappa = {k_best_u:g}"],
+          "agrees" if (abs(red_k[0]) < 5 and 1.0 <= k_best <= 1.5) else "differs")
+
+    if {"a", "b"} <= set(map(str, s.model.values)):
+        def rel(m1, m2, var):
+            return 100 * float(np.max(np.abs(s[var].sel(model=m1) / s[var].sel(model=m2) - 1)))
+        bc = max(rel("b", "c", "daf_u"), rel("b", "c", "a_max"))
+        ac = max(rel("a", "c", "daf_u"), rel("a", "c", "a_max"))
+        claim(4, "Models b and c agree; model a is close",
+              "vehicle models b and c give the most accurate prediction, model a a good "
+              "approximation, because the car-body frequency is very low.",
+              [f"largest difference over the speed sweep: b vs c {bc:.2f} %, a vs c {ac:.2f} %"],
+              "agrees" if bc <= ac and ac < 5 else "differs")
+
+    g = ds["gamma"]
+    g3 = _nearest(g, "gamma", 3.0)
+    r3 = _red(g, "a_max", gamma=g3)
+    am = g.a_max.sel(model="moving").values
+    gv = g.gamma.values
+    fit = np.polyfit(gv, am, 1)
+    resid = am - np.polyval(fit, gv)
+    r2 = 1 - np.sum(resid**2) / max(np.sum((am - am.mean()) ** 2), 1e-300)
+    daf_m = g.daf_u.sel(model="moving").values
+    claim(5, "At gamma = 3 interaction reduces the acceleration by 32 %; moving load linear",
+          "for gamma = 3 the mid-span acceleration is reduced by 32 % by interaction; the "
+          "moving-load response grows linearly with gamma.",
+          [f"at gamma = {g3:g}: a_max reduced {r3:.1f} % (paper: 32 %)",
+           f"moving-load a_max vs gamma: linear fit R^2 = {r2:.6f}, slope {fit[0]:.3f} m/s2 "
+           f"per unit gamma; moving-load DAF_u spans {daf_m.min():.4f}-{daf_m.max():.4f} "
+           "(constant: loads and static deflection scale together)"],
+          f"{'agrees' if abs(r3 - 32) <= 5 and r2 > 0.999 else 'differs'} "
+          f"({r3 - 32:+.1f} points from the paper's 32 %)")
+
+    z = ds["damping"]
+    zs = z.zeta.values
+    dec = all(np.all(np.diff(z.a_max.sel(model=m).values) < 0) for m in z.model.values)
+    red_z = np.array([_red(z, "a_max", zeta=v) for v in zs])
+    claim(6, "More bridge damping lowers the response and the effect of interaction",
+          "a larger modal damping ratio gives a lower response and a smaller effect of "
+          "dynamic train-bridge interaction.",
+          ["a_max decreases with zeta for every model: " + ("yes" if dec else "no"),
+           "a_max reduction by interaction: " + ", ".join(
+               f"{100 * v:g} %: {r:.1f} %" for v, r in zip(zs, red_z, strict=True))],
+          "agrees" if dec and np.all(np.diff(red_z) < 0) else "differs")
+    return "\n".join(out)
+
+
+def _atomic_text(path: str, text: str) -> None:
+    tmp = Path(path).with_name(Path(path).name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def main(smk) -> None:
+    if smk.rule == "table1":
+        df = table1(smk.input.train, smk.input.bridge)
+        _atomic_text(smk.output.csv, df.to_csv(index=False, float_format="%.8g"))
+        _atomic_text(smk.output.md, table1_markdown(df))
+    else:
+        _atomic_text(smk.output.md, claims(dict(smk.input.items())))
+
+
+if "snakemake" in globals():
+    with open(snakemake.log[0], "w") as log:  # noqa: F821
+        sys.stdout = sys.stderr = log
+        main(snakemake)  # noqa: F821
