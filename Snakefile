@@ -5,7 +5,6 @@
 
 from snakemake.utils import min_version, validate
 
-
 min_version("9.0")
 
 
@@ -27,6 +26,7 @@ include: "workflow/rules/archive.smk"
 
 
 rule all:
+    default_target: True
     input:
         expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["pdf", "png"]),
         expand("results/studies/{study}.nc", study=STUDIES),
@@ -34,4 +34,3 @@ rule all:
         "results/tables/table1.csv",
         "results/tables/table1.md",
         "results/tables/claims.md",
-    default_target: True

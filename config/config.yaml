@@ -17,9 +17,11 @@ reference:
   alpha: 1.0
   zeta: 0.02
 
+# 0.005 steps around the resonance at alpha = 1, 0.02 elsewhere (81 values)
 alpha_grid: &alpha_grid
-  - {start: 0.2, stop: 0.8, step: 0.02}
-  - {start: 0.8, stop: 1.2, step: 0.005}
+  - {start: 0.2, stop: 0.9, step: 0.02}
+  - {start: 0.9, stop: 1.1, step: 0.005}
+  - {start: 1.1, stop: 1.2, step: 0.02}
 
 studies:
   speed:               # figures 3-5

@@ -22,6 +22,8 @@ from trainbridge.errors import InputError
 PARAMETERS = ("alpha", "speed_kmh", "kappa", "gamma", "ei_factor", "zeta")
 _TAGS = {"alpha": "a", "speed_kmh": "v", "kappa": "k", "gamma": "g", "ei_factor": "ei",
          "zeta": "z"}  # fmt: skip
+#: Values that mean "unchanged": a point that sets them is the same point as one that does not.
+NEUTRAL = {"ei_factor": 1.0}
 #: Decimal places kept for parameter values (values are rounded to this on expansion).
 DECIMALS = 6
 MODEL_ORDER = ("moving", "a", "b", "c")
@@ -108,7 +110,9 @@ def build_studies(config: dict[str, Any], train_tags: dict[str, str]) -> dict[st
             if "speed_kmh" in sweep:
                 params.pop("alpha", None)
             params.update(zip(sweep, combo, strict=True))
-            ordered = tuple((p, params[p]) for p in PARAMETERS if p in params)
+            ordered = tuple(
+                (p, params[p]) for p in PARAMETERS if p in params and NEUTRAL.get(p) != params[p]
+            )
             points[combo] = Point(ordered, tag, models)
         studies[name] = Study(name, models, sweep, points, train)
     return studies

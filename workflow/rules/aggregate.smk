@@ -1,26 +1,6 @@
 # Per study: the scalar results of its points on a (model x sweep) grid, NetCDF and CSV.
 
 
-def study_points(wildcards):
-    study = STUDIES[wildcards.study]
-    return [point_file(p) for p in study.points.values()]
-
-
-def study_grid(wildcards):
-    study = STUDIES[wildcards.study]
-    return {
-        "name": study.name,
-        "models": list(study.models),
-        "dims": study.dims,
-        "sweep": study.sweep,
-        "points": [
-            {"values": list(values), "file": point_file(p)}
-            for values, p in study.points.items()
-        ],
-        "train": study.train,
-    }
-
-
 rule aggregate_study:
     input:
         study_points,
@@ -29,9 +9,9 @@ rule aggregate_study:
         csv="results/tables/{study}.csv",
     log:
         "results/logs/studies/{study}.log",
-    params:
-        grid=study_grid,
     wildcard_constraints:
         study="|".join(STUDIES),
+    params:
+        grid=study_grid,
     script:
         "../scripts/aggregate.py"

@@ -7,8 +7,10 @@ from pathlib import Path
 
 from trainbridge.errors import InputError
 from trainbridge.studies import Point, build_studies, merge_points
+from trainbridge.version import __version__ as TB_VERSION
 
-PYTHON = sys.executable
+# jobs run the Python that runs Snakemake (the project's venv), whether or not it is active
+shell.prefix(f'set -euo pipefail; PATH="{Path(sys.executable).parent}:$PATH"; ')
 
 
 def _check_files(cfg):
@@ -16,8 +18,10 @@ def _check_files(cfg):
     from trainbridge.bridge import Bridge
     from trainbridge.train import Train
 
-    trains = {cfg["train"]}
-    trains |= {s["train"] for s in cfg["studies"].values() if s.get("train")}
+    trains = {
+        cfg["train"],
+        *(s["train"] for s in cfg["studies"].values() if s.get("train")),
+    }
     try:
         Bridge.from_file(cfg["bridge"])
         for path in sorted(trains):
@@ -35,11 +39,11 @@ def _code_version():
     """
     root = Path(find_spec("trainbridge").origin).parent
     digest = hashlib.sha256()
-    files = sorted(root.glob("*.py")) + sorted(root.glob("data/*.yaml"))
-    for path in files:
+    for path in sorted([*root.glob("*.py"), *root.glob("data/*.yaml")]):
         if path.name == "studies.py":  # names points; does not change their numbers
             continue
-        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
@@ -50,10 +54,12 @@ try:
 except InputError as exc:
     raise ValueError(str(exc)) from None
 REFERENCE_POINT = Point(
-    tuple((k, float(v)) for k, v in sorted(config["reference"].items())), "", ("moving", "c")
+    tuple((k, float(v)) for k, v in sorted(config["reference"].items())),
+    "",
+    ("moving", "c"),
 )
 POINTS = merge_points(
-    [p for study in STUDIES.values() for p in study.points.values()] + [REFERENCE_POINT]
+    [*(p for study in STUDIES.values() for p in study.points.values()), REFERENCE_POINT]
 )
 CODE_VERSION = _code_version()
 
@@ -66,8 +72,13 @@ def _validate_points():
     for point in POINTS.values():
         for model in point.models:
             try:
-                SimulationParameters(model=model, dt=sim["dt"], free_time=sim["free_time"],
-                                     n_modes=sim["n_modes"], **dict(point.params))
+                SimulationParameters(
+                    model=model,
+                    dt=sim["dt"],
+                    free_time=sim["free_time"],
+                    n_modes=sim["n_modes"],
+                    **dict(point.params),
+                )
             except InputError as exc:
                 raise ValueError(f"config: point {point.name}: {exc}") from None
 
@@ -101,11 +112,11 @@ FIGURES = {
     "fig03_daf_alpha": dict(
         studies=["speed"], var="daf_u",
         caption="The dynamic amplification factor DAFu as a function of the dimensionless "
-        "speed parameter alpha " + _LINES),
+        f"speed parameter alpha {_LINES}"),
     "fig04_amax_alpha": dict(
         studies=["speed"], var="a_max",
         caption="Maximum vertical acceleration at mid-span as a function of the dimensionless "
-        "speed parameter alpha " + _LINES),
+        f"speed parameter alpha {_LINES}"),
     "fig05_acc_time_spectrum": dict(
         studies=[], var="a_mid_filtered",
         caption="(a) Time history and (b) frequency content of the acceleration at mid-span "
@@ -114,19 +125,19 @@ FIGURES = {
     "fig06_daf_kappa": dict(
         studies=["kappa"], var="daf_u",
         caption="The dynamic amplification factor DAFu at resonant speed as a function of the "
-        "dimensionless frequency parameter kappa " + _LINES),
+        f"dimensionless frequency parameter kappa {_LINES}"),
     "fig07_amax_kappa": dict(
         studies=["kappa"], var="a_max",
         caption="Maximum vertical acceleration at mid-span at resonant speed versus "
-        "dimensionless frequency parameter kappa " + _LINES),
+        f"dimensionless frequency parameter kappa {_LINES}"),
     "fig08_daf_gamma": dict(
         studies=["gamma"], var="daf_u",
         caption="The dynamic amplification factor DAFu at resonant speed as a function of the "
-        "dimensionless mass parameter gamma " + _LINES),
+        f"dimensionless mass parameter gamma {_LINES}"),
     "fig09_amax_gamma": dict(
         studies=["gamma"], var="a_max",
         caption="Maximum vertical acceleration at mid-span at resonant speed as a function of "
-        "the dimensionless mass parameter gamma " + _LINES),
+        f"the dimensionless mass parameter gamma {_LINES}"),
     "fig10_daf_alpha_ei": dict(
         studies=["stiffness"], var="daf_u",
         caption="The dynamic amplification factor DAFu as a function of the speed parameter "
@@ -142,11 +153,11 @@ FIGURES = {
     "fig12_daf_zeta": dict(
         studies=["damping"], var="daf_u",
         caption="The dynamic amplification factor DAFu as a function of the damping ratio "
-        "zeta " + _LINES),
+        f"zeta {_LINES}"),
     "fig13_amax_zeta": dict(
         studies=["damping"], var="a_max",
         caption="Maximum vertical acceleration at mid-span as a function of the damping ratio "
-        "zeta " + _LINES),
+        f"zeta {_LINES}"),
     "figS1_pivot_sensitivity": dict(
         studies=["speed", "pivot"], var="a_max",
         caption="Not in the paper (REPRODUCTION-NOTES 9): DAFu and maximum mid-span "
@@ -157,3 +168,55 @@ FIGURES = {k: v for k, v in FIGURES.items() if all(s in STUDIES for s in v["stud
 FIGURES["fig05_acc_time_spectrum"]["point"] = REFERENCE_POINT.name
 
 _validate_points()
+ARCHIVE = f"results/archive/{config['name']}-{TB_VERSION}.tar.gz"
+
+
+# input functions of the rules
+
+
+def study_points(wildcards):
+    study = STUDIES[wildcards.study]
+    return [point_file(p) for p in study.points.values()]
+
+
+def study_grid(wildcards):
+    study = STUDIES[wildcards.study]
+    return {
+        "name": study.name,
+        "models": list(study.models),
+        "dims": study.dims,
+        "sweep": study.sweep,
+        "points": [
+            {"values": list(values), "file": point_file(p)}
+            for values, p in study.points.items()
+        ],
+        "train": study.train,
+    }
+
+
+def figure_inputs(wildcards):
+    spec = FIGURES[wildcards.fig]
+    inputs = {s: f"results/studies/{s}.nc" for s in spec["studies"]}
+    if "point" in spec:
+        inputs["point"] = f"results/points/{spec['point']}.nc"
+    return inputs
+
+
+def archive_inputs(wildcards):
+    files = {
+        "studies": expand("results/studies/{study}.nc", study=STUDIES),
+        "tables": expand("results/tables/{study}.csv", study=STUDIES)
+        + [
+            "results/tables/table1.csv",
+            "results/tables/table1.md",
+            "results/tables/claims.md",
+        ],
+        "figures": expand(
+            "results/figures/{fig}.{ext}", fig=FIGURES, ext=["pdf", "png"]
+        ),
+        "points": [point_file(REFERENCE_POINT)],
+        "inputs": sorted({config["train"], config["bridge"], *TRAIN_TAGS}),
+    }
+    if config["archive"]["include_points"]:
+        files["points"] = [point_file(p) for p in POINTS.values()]
+    return files

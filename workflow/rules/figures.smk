@@ -1,14 +1,6 @@
 # One figure per rule job; one drawing function per figure in workflow/scripts/figures.py.
 
 
-def figure_inputs(wildcards):
-    spec = FIGURES[wildcards.fig]
-    inputs = {s: f"results/studies/{s}.nc" for s in spec["studies"]}
-    if "point" in spec:
-        inputs["point"] = f"results/points/{spec['point']}.nc"
-    return inputs
-
-
 rule figure:
     input:
         unpack(figure_inputs),
@@ -22,10 +14,10 @@ rule figure:
         ),
     log:
         "results/logs/figures/{fig}.log",
+    wildcard_constraints:
+        fig="fig[0-9A-Za-z_]+",
     params:
         caption=lambda w: FIGURES[w.fig]["caption"],
         var=lambda w: FIGURES[w.fig]["var"],
-    wildcard_constraints:
-        fig="fig[0-9A-Za-z_]+",
     script:
         "../scripts/figures.py"

@@ -6,12 +6,12 @@ rule simulate_point:
         "results/points/{point}.nc",
     log:
         "results/logs/points/{point}.log",
+    wildcard_constraints:
+        point="[A-Za-z0-9._-]+",
     params:
         args=sim_args,
         code_version=CODE_VERSION,
-    wildcard_constraints:
-        point="[A-Za-z0-9._-]+",
     shell:
-        "{PYTHON} -m trainbridge simulate {params.args} --out {output}"
+        "python -m trainbridge simulate {params.args} --out {output}"
         " --attr code_version={params.code_version} --attr point={wildcards.point}"
         " > {log} 2>&1"
