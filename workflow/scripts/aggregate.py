@@ -3,7 +3,6 @@
 Snakemake `script:` job (rule aggregate_study); `aggregate()` is plain Python.
 """
 
-
 import sys
 from pathlib import Path
 

@@ -5,7 +5,6 @@ studies/, tables/, figures/, points/, config.yaml (the resolved config), pip-fre
 metadata.json and SHA256SUMS (of every other member); see workflow/scripts/rebuild.py.
 """
 
-
 import datetime as dt
 import hashlib
 import io
@@ -24,8 +23,8 @@ def _git_commit() -> str:
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
                              check=True, timeout=10)  # fmt: skip
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10).stdout.strip()  # fmt: skip
+        status = ["git", "status", "--porcelain", "--untracked-files=no"]
+        dirty = subprocess.run(status, capture_output=True, text=True, timeout=10).stdout.strip()
         return out.stdout.strip() + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"

@@ -5,7 +5,6 @@ the figures of an archive with the same functions. Inputs are study datasets (Ne
 for figure 5, the reference point's time histories.
 """
 
-
 import sys
 import textwrap
 from collections.abc import Callable
@@ -14,9 +13,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
+import matplotlib.pyplot as plt
+import xarray as xr
 
 # the paper's line conventions, distinguishable in print
 STYLE = {
@@ -38,12 +36,13 @@ EI_STYLE = {0.5: dict(color="0.6", linewidth=0.9), 1.0: dict(color="black", line
 
 
 def _new(n_axes: int = 1, width: float = 6.0, height: float = 4.2):
-    fig, axes = plt.subplots(1, n_axes, figsize=(width * n_axes ** 0.8, height), squeeze=False)
+    fig, axes = plt.subplots(1, n_axes, figsize=(width * n_axes**0.8, height), squeeze=False)
     return fig, list(axes[0])
 
 
 def _finish(fig, out: dict[str, str], caption: str) -> None:
-    fig.text(0.01, 0.005, "\n".join(textwrap.wrap(caption, 130)), fontsize=6.5, va="bottom",
+    width = int(fig.get_figwidth() * 17)
+    fig.text(0.01, 0.005, "\n".join(textwrap.wrap(caption, width)), fontsize=6.5, va="bottom",
              ha="left", color="0.25")  # fmt: skip
     fig.tight_layout(rect=(0, 0.09, 1, 1))
     for path in out.values():

@@ -7,7 +7,6 @@ with an error naming the file), then redraws every figure and table from the arc
 datasets with the same functions the workflow uses, into DIR/<name>-<version>/rebuilt/.
 """
 
-
 import argparse
 import hashlib
 import json
@@ -17,8 +16,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import figures  # noqa: E402
-import tables  # noqa: E402
+import figures
+import tables
 
 
 def verify(root: Path) -> int:

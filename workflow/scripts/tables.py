@@ -5,7 +5,6 @@ functions, reused by workflow/scripts/rebuild.py. Every number is computed here,
 data files and the study datasets, never typed in.
 """
 
-
 import sys
 from pathlib import Path
 
@@ -41,7 +40,7 @@ def table1(train_file: str, bridge_file: str) -> pd.DataFrame:
         rows.append({"quantity": label, "symbol": symbol, "unit": unit,
                      **{n: getattr(train.vehicles[n], attr) for n in names}})  # fmt: skip
     derived = [
-        ("Static axle load (g = %g m/s2)" % train.g, "F_G", "kN",
+        (f"Static axle load (g = {train.g:g} m/s2)", "F_G", "kN",
          lambda v: v.axle_load(train.g) / 1e3),
         ("Car-body frequency, eq. (10)", "f_vc", "Hz", lambda v: v.f_vc),
         ("Bogie frequency, eq. (11)", "f_vb", "Hz", lambda v: v.f_vb),
@@ -97,95 +96,132 @@ def _nearest(ds: xr.Dataset, dim: str, value: float) -> float:
 
 
 def claims(studies: dict[str, str]) -> str:
-    """The claims of REPRODUCTION-NOTES 8: the paper's statement and this pipeline's numbers."""
+    """The claims of REPRODUCTION-NOTES 8: the paper's statement and this pipeline's numbers.
+
+    A claim whose study is not in the configuration is listed as not confronted.
+    """
     ds = {k: xr.load_dataset(v) for k, v in studies.items()}
-    out = [f"# Claims of {PAPER}, confronted with this pipeline", "",
-           "Reduction = 1 - (vehicle model c) / (moving load), at the stated parameter. "
-           "Every number below is computed from results/studies/*.nc.", ""]  # fmt: skip
+    out = [
+        f"# Claims of {PAPER}, confronted with this pipeline",
+        "",
+        "Reduction = 1 - (vehicle model c) / (moving load), at the stated parameter. "
+        "Every number below is computed from results/studies/*.nc.",
+        "",
+    ]
+    checks = [
+        (1, "The peak response is at alpha = 1", "speed", ("moving", "c"), _claim_peak),
+        (2, "Near alpha = 1 interaction lowers the response, more for acceleration", "speed",
+         ("moving", "c"), _claim_reduction),
+        (3, "Small kappa: moving load suffices; largest reduction at kappa slightly above 1",
+         "kappa", ("moving", "c"), _claim_kappa),
+        (4, "Models b and c agree; model a is close", "speed", ("a", "b", "c"), _claim_models),
+        (5, "At gamma = 3 interaction reduces the acceleration by 32 %; moving load linear",
+         "gamma", ("moving", "c"), _claim_gamma),
+        (6, "More bridge damping lowers the response and the effect of interaction",
+         "damping", ("moving", "c"), _claim_damping),
+    ]  # fmt: skip
+    for n, title, study, models, fn in checks:
+        out += [f"## {n}. {title}", ""]
+        if study not in ds or not set(models) <= set(map(str, ds[study].model.values)):
+            out += [f"- **Not confronted:** no study '{study}' with models "
+                    f"{', '.join(models)} in this configuration.", ""]  # fmt: skip
+            continue
+        paper, ours, verdict = fn(ds[study])
+        out += [f"- **Paper:** {paper}", *[f"- **Computed:** {line}" for line in ours],
+                f"- **Verdict:** {verdict}", ""]  # fmt: skip
+    return "\n".join(out)
 
-    def claim(n: int, title: str, paper: str, ours: list[str], verdict: str) -> None:
-        out.extend([f"## {n}. {title}", "", f"- **Paper:** {paper}",
-                    *[f"- **Computed:** {line}" for line in ours], f"- **Verdict:** {verdict}",
-                    ""])  # fmt: skip
 
-    s = ds["speed"]
+def _claim_peak(s: xr.Dataset):
     peaks = {m: float(s.alpha[int(s.daf_u.sel(model=m).argmax())]) for m in s.model.values}
     peaks_a = {m: float(s.alpha[int(s.a_max.sel(model=m).argmax())]) for m in s.model.values}
     off = max(abs(v - 1) for v in [*peaks.values(), *peaks_a.values()])
-    claim(1, "The peak response is at alpha = 1",
-          "the dynamic amplification attains its maximum at the critical speed (alpha = 1).",
-          ["alpha of max DAF_u: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks.items()),
-           "alpha of max a_max: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks_a.items())],
-          f"{'agrees' if off <= 0.05 else 'differs'}: peaks within {off:.3f} of alpha = 1 "
-          f"(sweep grid {np.min(np.diff(s.alpha.values)) if s.sizes['alpha'] > 1 else 0:.3f})")
+    grid = float(np.min(np.diff(s.alpha.values))) if s.sizes["alpha"] > 1 else 0.0
+    return (
+        "the dynamic amplification attains its maximum at the critical speed (alpha = 1).",
+        ["alpha of max DAF_u: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks.items()),
+         "alpha of max a_max: " + ", ".join(f"{m} {v:.3f}" for m, v in peaks_a.items())],
+        f"{'agrees' if off <= 0.05 else 'differs'}: peaks within {off:.3f} of alpha = 1 "
+        f"(finest sweep step {grid:.3f})",
+    )  # fmt: skip
 
+
+def _claim_reduction(s: xr.Dataset):
     a1 = _nearest(s, "alpha", 1.0)
     ru, ra = _red(s, "daf_u", alpha=a1), _red(s, "a_max", alpha=a1)
     pu = 100 * (1 - float(s.daf_u.sel(model="c").max()) / float(s.daf_u.sel(model="moving").max()))
     pa = 100 * (1 - float(s.a_max.sel(model="c").max()) / float(s.a_max.sel(model="moving").max()))
-    claim(2, "Near alpha = 1 interaction lowers the response, more for acceleration",
-          "interaction gives a lower response near the critical speed; the reduction is larger "
-          "for the mid-span acceleration than for the displacement.",
-          [f"at alpha = {a1:g}: DAF_u reduced {ru:.1f} %, a_max reduced {ra:.1f} %",
-           f"peak over the sweep: DAF_u reduced {pu:.1f} %, a_max reduced {pa:.1f} %"],
-          "agrees" if (ra > ru > 0 and pa > pu > 0) else "differs")
+    return (
+        "interaction gives a lower response near the critical speed; the reduction is larger "
+        "for the mid-span acceleration than for the displacement.",
+        [f"at alpha = {a1:g}: DAF_u reduced {ru:.1f} %, a_max reduced {ra:.1f} %",
+         f"peak over the sweep: DAF_u reduced {pu:.1f} %, a_max reduced {pa:.1f} %"],
+        "agrees" if (ra > ru > 0 and pa > pu > 0) else "differs",
+    )  # fmt: skip
 
-    k = ds["kappa"]
-    red_k = np.array([_red(k, "a_max", kappa=v) for v in k.kappa.values])
-    red_ku = np.array([_red(k, "daf_u", kappa=v) for v in k.kappa.values])
-    k_best = float(k.kappa[int(np.argmax(red_k))])
-    k_best_u = float(k.kappa[int(np.argmax(red_ku))])
-    k0 = float(k.kappa[0])
-    claim(3, "Small kappa: moving load suffices; largest reduction at kappa slightly above 1",
-          "for kappa much smaller than one a moving load model suffices; the largest reduction "
-          "is found when the vehicle frequency is slightly larger than the bridge frequency.",
-          [f"at kappa = {k0:g}: a_max reduced {red_k[0]:.1f} %, DAF_u reduced {red_ku[0]:.1f} %",
-           f"largest a_max reduction {red_k.max():.1f} % at kappa = {k_best:g}; "
-           f"largest DAF_u reduction {red_ku.max():.1f} % at kappa = {k_best_u:g}"],
-          "agrees" if (abs(red_k[0]) < 5 and 1.0 <= k_best <= 1.5) else "differs")
 
-    if {"a", "b"} <= set(map(str, s.model.values)):
-        def rel(m1, m2, var):
-            return 100 * float(np.max(np.abs(s[var].sel(model=m1) / s[var].sel(model=m2) - 1)))
-        bc = max(rel("b", "c", "daf_u"), rel("b", "c", "a_max"))
-        ac = max(rel("a", "c", "daf_u"), rel("a", "c", "a_max"))
-        claim(4, "Models b and c agree; model a is close",
-              "vehicle models b and c give the most accurate prediction, model a a good "
-              "approximation, because the car-body frequency is very low.",
-              [f"largest difference over the speed sweep: b vs c {bc:.2f} %, a vs c {ac:.2f} %"],
-              "agrees" if bc <= ac and ac < 5 else "differs")
+def _claim_kappa(k: xr.Dataset):
+    red_a = np.array([_red(k, "a_max", kappa=v) for v in k.kappa.values])
+    red_u = np.array([_red(k, "daf_u", kappa=v) for v in k.kappa.values])
+    best_a = float(k.kappa[int(np.argmax(red_a))])
+    best_u = float(k.kappa[int(np.argmax(red_u))])
+    return (
+        "for kappa much smaller than one a moving load model suffices; the largest reduction "
+        "is found when the vehicle frequency is slightly larger than the bridge frequency.",
+        [f"at kappa = {float(k.kappa[0]):g}: a_max reduced {red_a[0]:.1f} %, DAF_u reduced "
+         f"{red_u[0]:.1f} %",
+         f"largest a_max reduction {red_a.max():.1f} % at kappa = {best_a:g}; "
+         f"largest DAF_u reduction {red_u.max():.1f} % at kappa = {best_u:g}"],
+        "agrees" if (abs(red_a[0]) < 5 and 1.0 <= best_a <= 1.5) else "differs",
+    )  # fmt: skip
 
-    g = ds["gamma"]
+
+def _claim_models(s: xr.Dataset):
+    def rel(m1, m2, var):
+        return 100 * float(np.max(np.abs(s[var].sel(model=m1) / s[var].sel(model=m2) - 1)))
+
+    bc = max(rel("b", "c", "daf_u"), rel("b", "c", "a_max"))
+    ac = max(rel("a", "c", "daf_u"), rel("a", "c", "a_max"))
+    return (
+        "vehicle models b and c give the most accurate prediction, model a a good "
+        "approximation, because the car-body frequency is very low.",
+        [f"largest difference over the speed sweep: b vs c {bc:.2f} %, a vs c {ac:.2f} %"],
+        "agrees" if bc <= ac and ac < 5 else "differs",
+    )
+
+
+def _claim_gamma(g: xr.Dataset):
     g3 = _nearest(g, "gamma", 3.0)
     r3 = _red(g, "a_max", gamma=g3)
-    am = g.a_max.sel(model="moving").values
-    gv = g.gamma.values
+    am, gv = g.a_max.sel(model="moving").values, g.gamma.values
     fit = np.polyfit(gv, am, 1)
     resid = am - np.polyval(fit, gv)
     r2 = 1 - np.sum(resid**2) / max(np.sum((am - am.mean()) ** 2), 1e-300)
     daf_m = g.daf_u.sel(model="moving").values
-    claim(5, "At gamma = 3 interaction reduces the acceleration by 32 %; moving load linear",
-          "for gamma = 3 the mid-span acceleration is reduced by 32 % by interaction; the "
-          "moving-load response grows linearly with gamma.",
-          [f"at gamma = {g3:g}: a_max reduced {r3:.1f} % (paper: 32 %)",
-           f"moving-load a_max vs gamma: linear fit R^2 = {r2:.6f}, slope {fit[0]:.3f} m/s2 "
-           f"per unit gamma; moving-load DAF_u spans {daf_m.min():.4f}-{daf_m.max():.4f} "
-           "(constant: loads and static deflection scale together)"],
-          f"{'agrees' if abs(r3 - 32) <= 5 and r2 > 0.999 else 'differs'} "
-          f"({r3 - 32:+.1f} points from the paper's 32 %)")
+    return (
+        "for gamma = 3 the mid-span acceleration is reduced by 32 % by interaction; the "
+        "moving-load response grows linearly with gamma.",
+        [f"at gamma = {g3:g}: a_max reduced {r3:.1f} % (paper: 32 %)",
+         f"moving-load a_max vs gamma: linear fit R^2 = {r2:.6f}, slope {fit[0]:.3f} m/s2 per "
+         f"unit gamma; moving-load DAF_u spans {daf_m.min():.4f}-{daf_m.max():.4f} (constant: "
+         "loads and static deflection scale together)"],
+        f"{'agrees' if abs(r3 - 32) <= 5 and r2 > 0.999 else 'differs'} "
+        f"({r3 - 32:+.1f} points from the paper's 32 %)",
+    )  # fmt: skip
 
-    z = ds["damping"]
+
+def _claim_damping(z: xr.Dataset):
     zs = z.zeta.values
     dec = all(np.all(np.diff(z.a_max.sel(model=m).values) < 0) for m in z.model.values)
-    red_z = np.array([_red(z, "a_max", zeta=v) for v in zs])
-    claim(6, "More bridge damping lowers the response and the effect of interaction",
-          "a larger modal damping ratio gives a lower response and a smaller effect of "
-          "dynamic train-bridge interaction.",
-          ["a_max decreases with zeta for every model: " + ("yes" if dec else "no"),
-           "a_max reduction by interaction: " + ", ".join(
-               f"{100 * v:g} %: {r:.1f} %" for v, r in zip(zs, red_z, strict=True))],
-          "agrees" if dec and np.all(np.diff(red_z) < 0) else "differs")
-    return "\n".join(out)
+    red = np.array([_red(z, "a_max", zeta=v) for v in zs])
+    return (
+        "a larger modal damping ratio gives a lower response and a smaller effect of "
+        "dynamic train-bridge interaction.",
+        ["a_max decreases with zeta for every model: " + ("yes" if dec else "no"),
+         "a_max reduction by interaction: "
+         + ", ".join(f"{100 * v:g} %: {r:.1f} %" for v, r in zip(zs, red, strict=True))],
+        "agrees" if dec and np.all(np.diff(red) < 0) else "differs",
+    )  # fmt: skip
 
 
 def _atomic_text(path: str, text: str) -> None:

@@ -1,0 +1,255 @@
+"""End-to-end: the Snakemake workflow on the tiny test config, in a scratch copy of the repo.
+
+The copy carries its own `src/` (on PYTHONPATH), so editing "the simulation core" here
+edits the copy, never the real package.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tarfile
+import time
+from pathlib import Path
+
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+TEST_CONFIG = "config/test/config.yaml"
+
+pytestmark = pytest.mark.workflow
+
+
+def _copy_repo(dest: Path) -> Path:
+    for name in ("Snakefile", "workflow", "config", "src"):
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, symlinks=True,
+                            ignore=shutil.ignore_patterns("*.egg-info", "__pycache__"))  # fmt: skip
+        else:
+            shutil.copy2(src, dest / name)
+    (dest / "profiles").symlink_to("workflow/profiles")
+    return dest
+
+
+def _env(root: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(root / "src")
+    return env
+
+
+def smk(root: Path, *args: str, config: str | None = TEST_CONFIG, timeout: float = 600,
+        check: bool = True) -> subprocess.CompletedProcess:  # fmt: skip
+    cmd = [*SNAKEMAKE, "--cores", "2"]
+    if config:
+        cmd += ["--configfile", config]
+    proc = subprocess.run([*cmd, *args], cwd=root, env=_env(root), capture_output=True,
+                          text=True, timeout=timeout, check=False)  # fmt: skip
+    if check and proc.returncode != 0:
+        raise AssertionError(
+            f"snakemake {args} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+        )
+    return proc
+
+
+def planned(root: Path, *extra: str) -> dict[str, int]:
+    """rule -> number of jobs a dry run would execute."""
+    out = smk(root, "--dry-run", *extra).stdout
+    counts: dict[str, int] = {}
+    if "Nothing to be done" in out:
+        return counts
+    table = out.split("Job stats:")[1].split("Reasons:")[0]
+    for line in table.splitlines()[3:]:
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] != "total":
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory) -> Path:
+    """A scratch repo on which the tiny workflow has run once."""
+    root = _copy_repo(tmp_path_factory.mktemp("wf"))
+    dry = planned(root)
+    assert dry["simulate_point"] == 10 and dry["figure"] == 12 and dry["aggregate_study"] == 6
+    smk(root)
+    return root
+
+
+def _all_outputs(root: Path) -> list[Path]:
+    figs = [f"fig{n}" for n in ("03_daf_alpha", "04_amax_alpha", "05_acc_time_spectrum",
+            "06_daf_kappa", "07_amax_kappa", "08_daf_gamma", "09_amax_gamma", "10_daf_alpha_ei",
+            "11_amax_alpha_ei", "12_daf_zeta", "13_amax_zeta", "S1_pivot_sensitivity")]  # fmt: skip
+    out = [root / f"results/figures/{f}.{e}" for f in figs for e in ("pdf", "png")]
+    studies = ["speed", "kappa", "gamma", "stiffness", "damping", "pivot"]
+    out += [root / f"results/studies/{s}.nc" for s in studies]
+    out += [root / f"results/tables/{s}.csv" for s in studies]
+    out += [root / f"results/tables/{t}" for t in ("table1.csv", "table1.md", "claims.md")]
+    return out
+
+
+def test_every_output_exists_and_opens(done):
+    for path in _all_outputs(done):
+        assert path.is_file() and path.stat().st_size > 0, path
+        if path.suffix == ".nc":
+            xr.open_dataset(path).close()
+        if path.suffix == ".png":
+            assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(list((done / "results/points").glob("*.nc"))) == 10
+
+
+def test_point_and_study_schema(done):
+    with xr.open_dataset(done / "results/points/a1_z0.02.nc") as ds:
+        assert list(ds.model.values) == ["moving", "a", "b", "c"]
+        for v in ("u_mid", "a_mid", "a_mid_filtered"):
+            assert ds[v].dims == ("model", "time") and "units" in ds[v].attrs
+        assert ds.attrs["code_version"] and ds.attrs["trainbridge_version"]
+        assert ds.attrs["param_dt"] == 0.002
+    with xr.open_dataset(done / "results/studies/stiffness.nc") as st:
+        assert dict(st.daf_u.sizes) == {"model": 2, "ei_factor": 2, "alpha": 1}
+        assert st.a_max.attrs["units"] == "m s-2"
+        with xr.open_dataset(done / "results/points/a1_ei0.5_z0.02.nc") as pt:
+            assert float(st.daf_u.sel(model="c", ei_factor=0.5, alpha=1.0)) == float(
+                pt.daf_u.sel(model="c"))  # fmt: skip
+
+
+def test_claims_confront_the_paper(done):
+    text = (done / "results/tables/claims.md").read_text()
+    assert text.count("**Paper:**") == 6 and text.count("**Verdict:**") == 6
+    assert "(paper: 32 %)" in text
+    table1 = (done / "results/tables/table1.md").read_text()
+    assert "| Static axle load" in table1 and "176.4" in table1
+
+
+def test_noop_rerun_runs_nothing(done):
+    assert planned(done) == {}
+    assert "Nothing to be done" in smk(done).stdout + smk(done).stderr
+
+
+def _override(root: Path, name: str, data: dict) -> str:
+    path = root / "config" / "test" / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path.relative_to(root))
+
+
+def test_adding_a_value_runs_only_the_new_point(done):
+    base = yaml.safe_load((done / TEST_CONFIG).read_text())
+    base["studies"]["kappa"]["sweep"]["kappa"] = [0.1, 1.2, 1.6]
+    extra = _override(done, "more-kappa", base)
+    jobs = planned(done, "--configfile", extra)
+    assert jobs == {"simulate_point": 1, "aggregate_study": 1, "figure": 2, "claims": 1,
+                    "all": 1}  # fmt: skip
+
+
+def test_editing_plotting_code_reruns_only_figures(done):
+    script = done / "workflow/scripts/figures.py"
+    original = script.read_text()
+    try:
+        script.write_text(original + "\n# an edit\n")
+        jobs = planned(done)
+        assert jobs == {"figure": 12, "all": 1}
+    finally:
+        script.write_text(original)
+        os.utime(script, (1, 1))
+
+
+def test_editing_the_core_reruns_simulations(done):
+    core = done / "src/trainbridge/integrator.py"
+    original = core.read_text()
+    try:
+        core.write_text(original + "\n# an edit\n")
+        jobs = planned(done)
+        assert jobs["simulate_point"] == 10
+        assert "table1" in jobs  # Table 1 follows the core's derived quantities
+    finally:
+        core.write_text(original)
+    assert planned(done) == {}
+
+
+def test_archive_and_rebuild_without_simulation(done, tmp_path):
+    smk(done, "archive")
+    (archive,) = (done / "results/archive").glob("*.tar.gz")
+    with tarfile.open(archive) as tar:
+        names = tar.getnames()
+    top = names[0].split("/")[0]
+    for member in ("SHA256SUMS", "metadata.json", "config.yaml", "pip-freeze.txt",
+                   "studies/speed.nc", "tables/claims.md", "figures/fig05_acc_time_spectrum.png",
+                   "points/a1_z0.02.nc"):  # fmt: skip
+        assert f"{top}/{member}" in names, member
+    rebuild = [sys.executable, str(done / "workflow/scripts/rebuild.py"), str(archive)]
+    out = subprocess.run([*rebuild, "--out", str(tmp_path / "x")], capture_output=True,
+                         text=True, check=True, env=_env(done))  # fmt: skip
+    assert "verified" in out.stdout
+    rebuilt = tmp_path / "x" / top / "rebuilt"
+    assert len(list((rebuilt / "figures").glob("*.png"))) == 12
+    original = (done / "results/tables/claims.md").read_text()
+    assert (rebuilt / "tables/claims.md").read_text() == original
+    # a damaged archive is refused, naming the file
+    study = tmp_path / "x" / top / "studies" / "gamma.nc"
+    study.write_bytes(study.read_bytes() + b"x")
+    damaged = tmp_path / "damaged.tar.gz"
+    with tarfile.open(damaged, "w:gz") as tar:
+        tar.add(tmp_path / "x" / top, arcname=top)
+    bad = subprocess.run([*rebuild[:2], str(damaged), "--out", str(tmp_path / "y")],
+                         capture_output=True, text=True, env=_env(done))  # fmt: skip
+    assert bad.returncode != 0 and "gamma.nc" in bad.stderr
+
+
+def test_report_shows_every_figure_with_caption(done):
+    smk(done, "--report", "results/report.html", timeout=900)
+    html = (done / "results/report.html").read_text(errors="replace")
+    assert html.count("fig03_daf_alpha") >= 1 and "figS1_pivot_sensitivity" in html
+    assert "dimensionless mass parameter gamma" in html
+
+
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda c: c["simulation"].__setitem__("dt", "fast"), "dt"),
+        (lambda c: c["studies"]["speed"].__setitem__("models", ["moving", "z"]), "models"),
+        (lambda c: c["reference"].__setitem__("zeta", 1.5), "zeta"),
+        (lambda c: c["studies"]["kappa"]["sweep"].__setitem__("kappa", [-1.0]), "kappa"),
+    ],
+    ids=["wrong-type", "unknown-model", "out-of-range", "negative-value"],
+)
+def test_bad_config_fails_before_any_job(tmp_path, edit, field):
+    root = _copy_repo(tmp_path)
+    cfg = yaml.safe_load((root / TEST_CONFIG).read_text())
+    edit(cfg)
+    (root / "config/test/bad.yaml").write_text(yaml.safe_dump(cfg))
+    proc = smk(root, config="config/test/bad.yaml", check=False, timeout=120)
+    assert proc.returncode != 0
+    assert field in proc.stdout + proc.stderr
+    assert not (root / "results/points").exists()
+
+
+def test_killed_run_restarts_cleanly(tmp_path):
+    root = _copy_repo(tmp_path)
+    cfg = yaml.safe_load((root / TEST_CONFIG).read_text())
+    sweep = {"alpha": [{"start": 0.5, "stop": 1.2, "step": 0.05}]}
+    cfg["studies"] = {"speed": {"models": ["moving", "a", "b", "c"], "sweep": sweep}}
+    (root / "config/test/kill.yaml").write_text(yaml.safe_dump(cfg))
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", "config/test/kill.yaml"]
+    proc = subprocess.Popen(cmd, cwd=root, env=_env(root), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    points = root / "results/points"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(points.glob("*.nc"))) < 3:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    n_before = len(list(points.glob("*.nc")))
+    assert 0 < n_before < 15, "the run was not interrupted mid-way"
+    for path in points.glob("*.nc"):
+        xr.open_dataset(path).close()  # every finished file is whole
+    smk(root, config="config/test/kill.yaml", timeout=600)
+    files = sorted(points.glob("*.nc"))
+    assert len(files) == 15
+    for path in files:
+        with xr.open_dataset(path) as ds:
+            assert ds.sizes["model"] == 4
+    assert not list(points.glob(".*.tmp"))
