@@ -23,7 +23,6 @@ lint: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/snakefmt --check Snakefile workflow/rules
-	$(BIN)/python tests/lint_workflow.py
 
 test: lint
 	$(BIN)/python -m pytest

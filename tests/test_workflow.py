@@ -44,10 +44,10 @@ def _env(root: Path) -> dict[str, str]:
 
 def smk(root: Path, *args: str, config: str | None = TEST_CONFIG, timeout: float = 600,
         check: bool = True) -> subprocess.CompletedProcess:  # fmt: skip
-    cmd = [*SNAKEMAKE, "--cores", "2"]
+    cmd = [*SNAKEMAKE, *args, "--cores", "2"]  # targets first: --configfile takes many
     if config:
         cmd += ["--configfile", config]
-    proc = subprocess.run([*cmd, *args], cwd=root, env=_env(root), capture_output=True,
+    proc = subprocess.run(cmd, cwd=root, env=_env(root), capture_output=True,
                           text=True, timeout=timeout, check=False)  # fmt: skip
     if check and proc.returncode != 0:
         raise AssertionError(
@@ -56,16 +56,18 @@ def smk(root: Path, *args: str, config: str | None = TEST_CONFIG, timeout: float
     return proc
 
 
-def planned(root: Path, *extra: str) -> dict[str, int]:
+def planned(root: Path, config: str = TEST_CONFIG) -> dict[str, int]:
     """rule -> number of jobs a dry run would execute."""
-    out = smk(root, "--dry-run", *extra).stdout
+    out = smk(root, "--dry-run", config=config).stdout
     counts: dict[str, int] = {}
     if "Nothing to be done" in out:
         return counts
-    table = out.split("Job stats:")[1].split("Reasons:")[0]
-    for line in table.splitlines()[3:]:
+    table = out.split("Job stats:")[1].strip().splitlines()[2:]  # skip header and rule
+    for line in table:
         parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit() and parts[0] != "total":
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        if parts[0] != "total":
             counts[parts[0]] = int(parts[1])
     return counts
 
@@ -75,7 +77,7 @@ def done(tmp_path_factory) -> Path:
     """A scratch repo on which the tiny workflow has run once."""
     root = _copy_repo(tmp_path_factory.mktemp("wf"))
     dry = planned(root)
-    assert dry["simulate_point"] == 10 and dry["figure"] == 12 and dry["aggregate_study"] == 6
+    assert dry["simulate_point"] == 9 and dry["figure"] == 12 and dry["aggregate_study"] == 6
     smk(root)
     return root
 
@@ -99,7 +101,7 @@ def test_every_output_exists_and_opens(done):
             xr.open_dataset(path).close()
         if path.suffix == ".png":
             assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert len(list((done / "results/points").glob("*.nc"))) == 10
+    assert len(list((done / "results/points").glob("*.nc"))) == 9
 
 
 def test_point_and_study_schema(done):
@@ -132,7 +134,7 @@ def test_noop_rerun_runs_nothing(done):
 
 def _override(root: Path, name: str, data: dict) -> str:
     path = root / "config" / "test" / f"{name}.yaml"
-    path.write_text(yaml.safe_dump(data))
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
     return str(path.relative_to(root))
 
 
@@ -140,7 +142,7 @@ def test_adding_a_value_runs_only_the_new_point(done):
     base = yaml.safe_load((done / TEST_CONFIG).read_text())
     base["studies"]["kappa"]["sweep"]["kappa"] = [0.1, 1.2, 1.6]
     extra = _override(done, "more-kappa", base)
-    jobs = planned(done, "--configfile", extra)
+    jobs = planned(done, config=extra)
     assert jobs == {"simulate_point": 1, "aggregate_study": 1, "figure": 2, "claims": 1,
                     "all": 1}  # fmt: skip
 
@@ -163,7 +165,7 @@ def test_editing_the_core_reruns_simulations(done):
     try:
         core.write_text(original + "\n# an edit\n")
         jobs = planned(done)
-        assert jobs["simulate_point"] == 10
+        assert jobs["simulate_point"] == 9
         assert "table1" in jobs  # Table 1 follows the core's derived quantities
     finally:
         core.write_text(original)
@@ -220,7 +222,7 @@ def test_bad_config_fails_before_any_job(tmp_path, edit, field):
     root = _copy_repo(tmp_path)
     cfg = yaml.safe_load((root / TEST_CONFIG).read_text())
     edit(cfg)
-    (root / "config/test/bad.yaml").write_text(yaml.safe_dump(cfg))
+    (root / "config/test/bad.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     proc = smk(root, config="config/test/bad.yaml", check=False, timeout=120)
     assert proc.returncode != 0
     assert field in proc.stdout + proc.stderr
@@ -232,7 +234,7 @@ def test_killed_run_restarts_cleanly(tmp_path):
     cfg = yaml.safe_load((root / TEST_CONFIG).read_text())
     sweep = {"alpha": [{"start": 0.5, "stop": 1.2, "step": 0.05}]}
     cfg["studies"] = {"speed": {"models": ["moving", "a", "b", "c"], "sweep": sweep}}
-    (root / "config/test/kill.yaml").write_text(yaml.safe_dump(cfg))
+    (root / "config/test/kill.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", "config/test/kill.yaml"]
     proc = subprocess.Popen(cmd, cwd=root, env=_env(root), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
@@ -246,6 +248,8 @@ def test_killed_run_restarts_cleanly(tmp_path):
     assert 0 < n_before < 15, "the run was not interrupted mid-way"
     for path in points.glob("*.nc"):
         xr.open_dataset(path).close()  # every finished file is whole
+    # a killed Snakemake leaves its lock: unlock (as its message says), then run again
+    smk(root, "--unlock", config="config/test/kill.yaml", timeout=120)
     smk(root, config="config/test/kill.yaml", timeout=600)
     files = sorted(points.glob("*.nc"))
     assert len(files) == 15

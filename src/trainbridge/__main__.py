@@ -1,7 +1,5 @@
 """`python -m trainbridge` runs the command line."""
 
-import sys
+from trainbridge.cli import entry
 
-from trainbridge.cli import main
-
-sys.exit(main())
+entry()

@@ -6,6 +6,7 @@ Bad input exits with status 2 and one line on stderr naming the field; nothing i
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -179,3 +180,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"trainbridge: error: {exc}", file=sys.stderr)
         return 2
     return 0
+
+
+def entry() -> None:
+    """Console-script and `python -m trainbridge` entry: run, then exit without teardown.
+
+    Every output is complete and closed when main() returns (files are written to a
+    temporary name and renamed); skipping the interpreter's teardown of numba, xarray and
+    friends saves ~0.17 s, which counts when a workflow starts hundreds of these processes.
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
