@@ -76,7 +76,10 @@ def draw_stiffness(var: str) -> Callable:
     def draw(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
         with xr.open_dataset(inputs["stiffness"]) as ds:
             fig, (ax,) = _new()
-            for ei in ds.ei_factor.values:
+            # thick lines first, so the thin ones stay visible on top of them
+            order = sorted(ds.ei_factor.values, key=lambda e: -EI_STYLE.get(float(e), {}).get(
+                "linewidth", 1.0))  # fmt: skip
+            for ei in order:
                 for model, ls in (("moving", "-"), ("c", "--")):
                     if model not in ds.model:
                         continue
