@@ -25,6 +25,16 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/archive.smk"
 
 
+# on a cluster, only the simulations are submitted; the rest is quick and runs here
+localrules:
+    all,
+    aggregate_study,
+    figure,
+    table1,
+    claims,
+    archive,
+
+
 rule all:
     default_target: True
     input:

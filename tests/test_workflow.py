@@ -5,7 +5,6 @@ edits the copy, never the real package.
 """
 
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -16,44 +15,9 @@ from pathlib import Path
 import pytest
 import xarray as xr
 import yaml
-
-REPO = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-TEST_CONFIG = "config/test/config.yaml"
+from wfhelpers import SNAKEMAKE, TEST_CONFIG, _copy_repo, _env, smk
 
 pytestmark = pytest.mark.workflow
-
-
-def _copy_repo(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "src"):
-        src = REPO / name
-        if src.is_dir():
-            shutil.copytree(src, dest / name, symlinks=True,
-                            ignore=shutil.ignore_patterns("*.egg-info", "__pycache__"))  # fmt: skip
-        else:
-            shutil.copy2(src, dest / name)
-    (dest / "profiles").symlink_to("workflow/profiles")
-    return dest
-
-
-def _env(root: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(root / "src")
-    return env
-
-
-def smk(root: Path, *args: str, config: str | None = TEST_CONFIG, timeout: float = 600,
-        check: bool = True) -> subprocess.CompletedProcess:  # fmt: skip
-    cmd = [*SNAKEMAKE, *args, "--cores", "2"]  # targets first: --configfile takes many
-    if config:
-        cmd += ["--configfile", config]
-    proc = subprocess.run(cmd, cwd=root, env=_env(root), capture_output=True,
-                          text=True, timeout=timeout, check=False)  # fmt: skip
-    if check and proc.returncode != 0:
-        raise AssertionError(
-            f"snakemake {args} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-        )
-    return proc
 
 
 def planned(root: Path, config: str = TEST_CONFIG) -> dict[str, int]:

@@ -8,6 +8,8 @@ rule simulate_point:
         "results/logs/points/{point}.log",
     wildcard_constraints:
         point="[A-Za-z0-9._-]+",
+    group:
+        "points"
     params:
         args=sim_args,
         code_version=CODE_VERSION,
