@@ -13,11 +13,8 @@ import argparse
 import statistics
 import time
 
-import numpy as np
-
 from trainbridge import MODELS, SimulationParameters, assemble, simulate
-from trainbridge.integrator import newmark
-from trainbridge.simulation import resolve
+from trainbridge.simulation import integrate, resolve
 
 
 def _median_time(fn, repeat: int) -> float:
@@ -33,25 +30,8 @@ def _kernel_call(model: str, **speed):
     params = SimulationParameters(model=model, **speed)
     case = resolve(params)
     system = assemble(model, case.train)
-    b = case.bridge
-    n = case.n_modes
-    t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
-    n_steps = int(np.ceil(t_end / params.dt))
-
-    def call():
-        newmark(
-            system,
-            omega=b.circular_frequencies(n),
-            zeta=b.damping_ratio,
-            length=b.length,
-            modal_amplitude=b.modal_amplitude,
-            phi_out=b.mode_shapes(np.array([0.5 * b.length]), n),
-            speed=case.speed,
-            dt=params.dt,
-            n_steps=n_steps,
-        )
-
-    return call, n_steps
+    result = integrate(params, case, system)
+    return (lambda: integrate(params, case, system)), result.time.size - 1
 
 
 def main() -> None:

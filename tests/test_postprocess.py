@@ -1,11 +1,14 @@
 """Post-processing: the low-pass filter, DAF and the spectrum."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy import signal
 
-from trainbridge import simulate
-from trainbridge.postprocess import lowpass, spectrum
+from trainbridge import SimulationParameters, assemble, simulate
+from trainbridge.postprocess import free_vibration_tail, lowpass, spectrum
+from trainbridge.simulation import integrate, resolve
 
 
 def test_lowpass_gain_is_butterworth_squared():
@@ -34,25 +37,16 @@ def test_lowpass_agrees_with_scipy_sosfiltfilt():
 
 def test_free_vibration_tail_continues_the_record():
     # the analytic tail of a 1 s record equals what the integrator computes past it
-    from trainbridge.postprocess import free_vibration_tail
-
-    full = simulate("moving", alpha=1.0, free_time=1.5)
-    dt = float(full.attrs["dt"])
-    n = simulate("moving", alpha=1.0, free_time=1.0).sizes["time"]
-    # state at the end of the short record from the long one: rerun the kernel pieces
-    from trainbridge import SimulationParameters, assemble
-    from trainbridge.integrator import newmark
-    from trainbridge.simulation import resolve
-
-    case = resolve(SimulationParameters(model="moving", alpha=1.0))
-    b = case.bridge
-    res = newmark(
-        assemble("moving", case.train), omega=b.circular_frequencies(3), zeta=b.damping_ratio,
-        length=b.length, modal_amplitude=b.modal_amplitude,
-        phi_out=b.mode_shapes(np.array([17.0]), 3), speed=case.speed, dt=dt, n_steps=n - 1,
-    )  # fmt: skip
-    tail = free_vibration_tail(b, res.modal_displacement_end, res.modal_velocity_end, dt, 0.5)
-    ahead = full.a_mid.values[n : n + tail.size]
+    params = SimulationParameters(model="moving", alpha=1.0)
+    case = resolve(params)
+    system = assemble("moving", case.train)
+    short = integrate(params, case, system)
+    longer = integrate(dataclasses.replace(params, free_time=1.5), case, system)
+    n, dt = short.time.size, params.dt
+    tail = free_vibration_tail(
+        case.bridge, short.modal_displacement_end, short.modal_velocity_end, dt, 0.5
+    )
+    ahead = longer.acceleration[n : n + tail.size, 0]
     assert np.max(np.abs(tail - ahead)) < 2e-3 * np.max(np.abs(ahead))
 
 

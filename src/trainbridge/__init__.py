@@ -21,7 +21,7 @@ _EXPORTS = {
     "MODELS": "trainbridge.loadmodels",
     "CouplingSystem": "trainbridge.loadmodels",
     "assemble": "trainbridge.loadmodels",
-    "SimulationParameters": "trainbridge.simulation",
+    "SimulationParameters": "trainbridge.parameters",
     "run": "trainbridge.simulation",
     "simulate": "trainbridge.simulation",
     "Train": "trainbridge.train",
@@ -48,7 +48,8 @@ if TYPE_CHECKING:
     from trainbridge.errors import InputError
     from trainbridge.io import write_netcdf
     from trainbridge.loadmodels import MODELS, CouplingSystem, assemble
-    from trainbridge.simulation import SimulationParameters, run, simulate
+    from trainbridge.parameters import SimulationParameters
+    from trainbridge.simulation import run, simulate
     from trainbridge.train import Train, VehicleType
 
 

@@ -76,7 +76,8 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
 def _simulate(args: argparse.Namespace) -> None:
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
     from trainbridge.io import stack_models, write_netcdf
-    from trainbridge.simulation import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters, run
+    from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
+    from trainbridge.simulation import run
     from trainbridge.train import DEFAULT_TRAIN_FILE, Train
 
     models = args.model.split(",")

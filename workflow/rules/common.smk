@@ -66,7 +66,7 @@ CODE_VERSION = _code_version()
 
 def _validate_points():
     """Every point's parameters pass the core's checks before any job starts."""
-    from trainbridge.simulation import SimulationParameters  # noqa: F401 (light import)
+    from trainbridge.parameters import SimulationParameters  # no xarray, no numba
 
     sim = config["simulation"]
     for point in POINTS.values():
