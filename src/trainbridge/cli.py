@@ -122,35 +122,23 @@ def _simulate(args: argparse.Namespace) -> None:
 def info_table(train_file: str | None = None, bridge_file: str | None = None) -> str:
     """Table 1 of the paper and the derived quantities of section 3, as text."""
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
-    from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+    from trainbridge.train import DEFAULT_TRAIN_FILE, VEHICLE_FIELDS, Train
 
     train = Train.from_file(train_file or DEFAULT_TRAIN_FILE)
     bridge = Bridge.from_file(bridge_file or DEFAULT_BRIDGE_FILE)
-    rows = [
-        ("car body mass M2", "kg", "car_body_mass"),
-        ("bogie mass M1", "kg", "bogie_mass"),
-        ("wheelset mass Mw", "kg", "wheelset_mass"),
-        ("primary stiffness Kv", "N/m", "primary_stiffness"),
-        ("primary damping Cv", "N s/m", "primary_damping"),
-        ("secondary stiffness Kvv", "N/m", "secondary_stiffness"),
-        ("secondary damping Cvv", "N s/m", "secondary_damping"),
-        ("carriage length d", "m", "length"),
-        ("bogie pivot distance", "m", "bogie_pivot_distance"),
-        ("bogie wheelbase", "m", "bogie_wheelbase"),
-    ]
     names = list(train.vehicles)
     lines = [f"{train.name}: " + " + ".join(train.formation), ""]
-    lines.append(f"{'item':<26}{'unit':<8}" + "".join(f"{n:>16}" for n in names))
-    for label, unit, attr in rows:
+    lines.append(f"{'item':<52}{'unit':<8}" + "".join(f"{n:>16}" for n in names))
+    for attr, label, symbol, unit in VEHICLE_FIELDS:
         cells = "".join(f"{getattr(train.vehicles[n], attr):>16,.10g}" for n in names)
-        lines.append(f"{label:<26}{unit:<8}{cells}")
+        lines.append(f"{label + ' ' + symbol:<52}{unit:<8}{cells}")
     derived = [
         ("axle load F_G", "kN", [train.vehicles[n].axle_load(train.g) / 1e3 for n in names]),
         ("f_vc (eq. 10)", "Hz", [train.vehicles[n].f_vc for n in names]),
         ("f_vb (eq. 11)", "Hz", [train.vehicles[n].f_vb for n in names]),
     ]
     for label, unit, vals in derived:
-        lines.append(f"{label:<26}{unit:<8}" + "".join(f"{v:>16.4f}" for v in vals))
+        lines.append(f"{label:<52}{unit:<8}" + "".join(f"{v:>16.4f}" for v in vals))
     v_crit = train.critical_speed(bridge)
     lines += [
         "",

@@ -21,18 +21,20 @@ from trainbridge.errors import InputError
 
 DEFAULT_TRAIN_FILE = DATA_DIR / "etr500y.yaml"
 
-_VEHICLE_FIELDS: dict[str, str] = {
-    "length": "m",
-    "bogie_pivot_distance": "m",
-    "bogie_wheelbase": "m",
-    "car_body_mass": "kg",
-    "bogie_mass": "kg",
-    "wheelset_mass": "kg",
-    "primary_stiffness": "N/m",
-    "primary_damping": "N s/m",
-    "secondary_stiffness": "N/m",
-    "secondary_damping": "N s/m",
-}
+#: The vehicle fields of a train file, in Table 1's order: (field, label, symbol, unit).
+VEHICLE_FIELDS: tuple[tuple[str, str, str, str], ...] = (
+    ("car_body_mass", "Mass of the car body", "M2", "kg"),
+    ("bogie_mass", "Mass of the bogie", "M1", "kg"),
+    ("wheelset_mass", "Mass of the wheel set", "Mw", "kg"),
+    ("primary_stiffness", "Vertical stiffness of the primary suspension", "Kv", "N/m"),
+    ("primary_damping", "Vertical damping of the primary suspension", "Cv", "N s/m"),
+    ("secondary_stiffness", "Vertical stiffness of the secondary suspension", "Kvv", "N/m"),
+    ("secondary_damping", "Vertical damping of the secondary suspension", "Cvv", "N s/m"),
+    ("length", "Carriage length", "d", "m"),
+    ("bogie_pivot_distance", "Bogie pivot distance (not in the paper)", "p", "m"),
+    ("bogie_wheelbase", "Bogie wheelbase (not in the paper)", "b", "m"),
+)
+_VEHICLE_FIELDS = {field: unit for field, _, _, unit in VEHICLE_FIELDS}
 _MAY_BE_ZERO = {"wheelset_mass", "primary_damping", "secondary_damping"}
 
 

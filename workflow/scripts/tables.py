@@ -18,27 +18,15 @@ PAPER = "Liu, Reynders, De Roeck, Lombaert (2009)"
 def table1(train_file: str, bridge_file: str) -> pd.DataFrame:
     """Table 1 of the paper plus the derived quantities, one row per quantity."""
     from trainbridge.bridge import Bridge
-    from trainbridge.train import Train
+    from trainbridge.train import VEHICLE_FIELDS, Train
 
     train, bridge = Train.from_file(train_file), Bridge.from_file(bridge_file)
     names = list(train.vehicles)
-    rows = []
-    items = [
-        ("Mass of the car body", "M2", "kg", "car_body_mass"),
-        ("Mass of the bogie", "M1", "kg", "bogie_mass"),
-        ("Mass of the wheel set", "Mw", "kg", "wheelset_mass"),
-        ("Vertical stiffness of the primary suspension", "Kv", "N/m", "primary_stiffness"),
-        ("Vertical damping of the primary suspension", "Cv", "N s/m", "primary_damping"),
-        ("Vertical stiffness of the secondary suspension", "Kvv", "N/m",
-         "secondary_stiffness"),
-        ("Vertical damping of the secondary suspension", "Cvv", "N s/m", "secondary_damping"),
-        ("Carriage length", "d", "m", "length"),
-        ("Bogie pivot distance (not in the paper)", "p", "m", "bogie_pivot_distance"),
-        ("Bogie wheelbase (not in the paper)", "b", "m", "bogie_wheelbase"),
+    rows = [
+        {"quantity": label, "symbol": symbol, "unit": unit,
+         **{n: getattr(train.vehicles[n], attr) for n in names}}
+        for attr, label, symbol, unit in VEHICLE_FIELDS
     ]  # fmt: skip
-    for label, symbol, unit, attr in items:
-        rows.append({"quantity": label, "symbol": symbol, "unit": unit,
-                     **{n: getattr(train.vehicles[n], attr) for n in names}})  # fmt: skip
     derived = [
         (f"Static axle load (g = {train.g:g} m/s2)", "F_G", "kN",
          lambda v: v.axle_load(train.g) / 1e3),
