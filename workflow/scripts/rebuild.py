@@ -55,9 +55,8 @@ def rebuild(archive: str, out: str) -> Path:
     studies = {p.stem: str(p) for p in sorted((root / "studies").glob("*.nc"))}
     (target / "tables" / "claims.md").write_text(tables.claims(studies))
     train, bridge = (root / "inputs" / Path(meta[k]).name for k in ("train", "bridge"))
-    df = tables.table1(str(train), str(bridge))
-    (target / "tables" / "table1.csv").write_text(df.to_csv(index=False, float_format="%.8g"))
-    (target / "tables" / "table1.md").write_text(tables.table1_markdown(df))
+    tables.write_table1(str(train), str(bridge), str(target / "tables" / "table1.csv"),
+                        str(target / "tables" / "table1.md"))  # fmt: skip
     (target / "config.yaml").write_text(config)
     print(f"verified {n} files; rebuilt {len(meta['figures'])} figures, table1 and claims "
           f"in {target}")  # fmt: skip

@@ -218,11 +218,16 @@ def _atomic_text(path: str, text: str) -> None:
     tmp.replace(path)
 
 
+def write_table1(train_file: str, bridge_file: str, csv: str, md: str) -> None:
+    """Table 1 as CSV and Markdown, each written atomically."""
+    df = table1(train_file, bridge_file)
+    _atomic_text(csv, df.to_csv(index=False, float_format="%.8g"))
+    _atomic_text(md, table1_markdown(df))
+
+
 def main(smk) -> None:
     if smk.rule == "table1":
-        df = table1(smk.input.train, smk.input.bridge)
-        _atomic_text(smk.output.csv, df.to_csv(index=False, float_format="%.8g"))
-        _atomic_text(smk.output.md, table1_markdown(df))
+        write_table1(smk.input.train, smk.input.bridge, smk.output.csv, smk.output.md)
     else:
         _atomic_text(smk.output.md, claims(dict(smk.input.items())))
 
