@@ -51,13 +51,18 @@ def _finish(fig, out: dict[str, str], caption: str) -> None:
     plt.close(fig)
 
 
+def _decorate(ax, xlabel: str, ylabel: str, legend_size: float = 8) -> None:
+    """Axis labels (with units), a light grid and a frameless legend: every panel alike."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, color="0.9", linewidth=0.6)
+    ax.legend(frameon=False, fontsize=legend_size)
+
+
 def _sweep(ax, ds: xr.Dataset, var: str, dim: str, scale: float = 1.0) -> None:
     for model in ds.model.values:
         ax.plot(ds[dim] * scale, ds[var].sel(model=model), **STYLE[str(model)])
-    ax.set_xlabel(LABELS[dim])
-    ax.set_ylabel(LABELS[var])
-    ax.grid(True, color="0.9", linewidth=0.6)
-    ax.legend(frameon=False, fontsize=8)
+    _decorate(ax, LABELS[dim], LABELS[var])
 
 
 def _one_sweep(dim: str, var: str, scale: float = 1.0) -> Callable:
@@ -86,10 +91,7 @@ def draw_stiffness(var: str) -> Callable:
                     ax.plot(ds.alpha, ds[var].sel(model=model, ei_factor=ei), linestyle=ls,
                             label=f"{STYLE[model]['label']}, {ei:g} EI",
                             **EI_STYLE.get(float(ei), {"color": "C0"}))  # fmt: skip
-            ax.set_xlabel(LABELS["alpha"])
-            ax.set_ylabel(LABELS[var])
-            ax.grid(True, color="0.9", linewidth=0.6)
-            ax.legend(frameon=False, fontsize=7)
+            _decorate(ax, LABELS["alpha"], LABELS[var], legend_size=7)
             _finish(fig, out, caption)
 
     draw.__doc__ = f"{var} against alpha for 0.5, 1 and 2 EI (figures 10-11)."
@@ -115,15 +117,10 @@ def draw_fig05(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
         ax_f.axvline(f_b, color="0.3", linewidth=0.6, linestyle=":")
         ax_f.annotate(f"$f_b$ = {f_b:.2f} Hz", (f_b, ax_f.get_ylim()[1] * 0.95),
                       xytext=(6, 0), textcoords="offset points", fontsize=8)  # fmt: skip
-        ax_t.set_xlabel("time [s]")
-        ax_t.set_ylabel(r"acceleration at mid-span [m/s$^2$]")
-        ax_f.set_xlabel("frequency [Hz]")
-        ax_f.set_ylabel(r"Fourier amplitude [m/s$^2$/Hz]")
+        _decorate(ax_t, "time [s]", r"acceleration at mid-span [m/s$^2$]")
+        _decorate(ax_f, "frequency [Hz]", r"Fourier amplitude [m/s$^2$/Hz]")
         ax_t.set_title("(a)", fontsize=9)
         ax_f.set_title("(b)", fontsize=9)
-        for ax in (ax_t, ax_f):
-            ax.grid(True, color="0.9", linewidth=0.6)
-            ax.legend(frameon=False, fontsize=8)
         _finish(fig, out, caption)
 
 
@@ -137,10 +134,7 @@ def draw_pivot(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
                     if model in ds.model:
                         ax.plot(ds.alpha, ds[var].sel(model=model), color=color, linestyle=ls,
                                 label=f"{STYLE[model]['label']}, pivots {tag}")  # fmt: skip
-            ax.set_xlabel(LABELS["alpha"])
-            ax.set_ylabel(LABELS[var])
-            ax.grid(True, color="0.9", linewidth=0.6)
-            ax.legend(frameon=False, fontsize=7)
+            _decorate(ax, LABELS["alpha"], LABELS[var], legend_size=7)
         _finish(fig, out, caption)
 
 
