@@ -15,12 +15,13 @@ SCALARS = {
     "daf_u": ("1", "dynamic amplification factor of mid-span displacement"),
     "a_max": ("m s-2", "maximum absolute filtered mid-span acceleration"),
 }
+# study variable: (variable in the point file, units, long_name)
 SHARED = {
-    "u_static": ("m", "maximum static mid-span displacement"),
-    "speed": ("m s-1", "train speed"),
-    "kappa_value": ("1", "frequency ratio f_vb/f_b of the simulated train"),
-    "gamma_value": ("1", "mass ratio M_v/M_b of the simulated train"),
-    "f_b": ("Hz", "fundamental bridge frequency"),
+    "u_static": ("u_static", "m", "maximum static mid-span displacement"),
+    "speed": ("speed", "m s-1", "train speed"),
+    "kappa_value": ("kappa", "1", "frequency ratio f_vb/f_b of the simulated train"),
+    "gamma_value": ("gamma", "1", "mass ratio M_v/M_b of the simulated train"),
+    "f_b": ("f_b", "Hz", "fundamental bridge frequency"),
 }
 UNITS = {
     "alpha": ("1", "speed parameter v/(f_b d)"),
@@ -50,8 +51,7 @@ def aggregate(grid: dict) -> xr.Dataset:
                     raise ValueError(f"{point['file']} has no model {model}")
                 for v in SCALARS:
                     per_model[v][(i, *idx)] = float(one[v])
-            for v in SHARED:
-                source = {"kappa_value": "kappa", "gamma_value": "gamma"}.get(v, v)
+            for v, (source, _, _) in SHARED.items():
                 shared[v][idx] = float(ds[source])
     if len(versions) != 1:
         raise ValueError(f"points of study {grid['name']} come from several code versions: "
@@ -63,7 +63,7 @@ def aggregate(grid: dict) -> xr.Dataset:
         for u, n in [SCALARS[v]]
     }
     data.update({
-        v: xr.Variable(dims, a, {"units": SHARED[v][0], "long_name": SHARED[v][1]})
+        v: xr.Variable(dims, a, {"units": SHARED[v][1], "long_name": SHARED[v][2]})
         for v, a in shared.items()
     })  # fmt: skip
     all_coords = {"model": ("model", models, {"long_name": "load model"})}
