@@ -71,7 +71,7 @@ def main() -> None:
         return
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        for name in ("Snakefile", "workflow", "config"):
+        for name in ("Snakefile", "workflow", "config", "CITATION.cff"):
             src = REPO / name
             (shutil.copytree if src.is_dir() else shutil.copy2)(src, root / name)
         (root / "profiles").symlink_to("workflow/profiles")

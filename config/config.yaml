@@ -1,5 +1,5 @@
 # Studies of Liu et al. (2009), sections 3.1-3.5, and the geometry sensitivity of
-# REPRODUCTION-NOTES 9. Every field is checked against config/schema.yaml (defaults there).
+# docs/reproduction.md §9. Every field is checked against config/schema.yaml (defaults there).
 # Values: numbers and {start, stop, step} ranges (stop included), rounded to 6 decimals.
 name: liu2009-train-bridge
 train: config/trains/etr500y.yaml

@@ -4,6 +4,7 @@ The copy carries its own `src/` (on PYTHONPATH), so editing "the simulation core
 edits the copy, never the real package.
 """
 
+import json
 import os
 import signal
 import subprocess
@@ -144,8 +145,14 @@ def test_archive_and_rebuild_without_simulation(done, tmp_path):
     top = names[0].split("/")[0]
     for member in ("SHA256SUMS", "metadata.json", "config.yaml", "pip-freeze.txt",
                    "studies/speed.nc", "tables/claims.md", "figures/fig05_acc_time_spectrum.png",
-                   "points/a1_z0.02.nc"):  # fmt: skip
+                   "points/a1_z0.02.nc", "CITATION.cff"):  # fmt: skip
         assert f"{top}/{member}" in names, member
+    with tarfile.open(archive) as tar:
+        meta = json.load(tar.extractfile(f"{top}/metadata.json"))
+    cff = yaml.safe_load((done / "CITATION.cff").read_text())
+    for field in ("title", "authors", "version", "references"):
+        assert meta[field] == cff[field], field
+    assert meta["doi"] == "10.1016/j.jsv.2009.03.021"
     rebuild = [sys.executable, str(done / "workflow/scripts/rebuild.py"), str(archive)]
     out = subprocess.run([*rebuild, "--out", str(tmp_path / "x")], capture_output=True,
                          text=True, check=True, env=_env(done))  # fmt: skip

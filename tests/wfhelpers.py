@@ -12,7 +12,7 @@ TEST_CONFIG = "config/test/config.yaml"
 
 
 def _copy_repo(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "src"):
+    for name in ("Snakefile", "workflow", "config", "src", "CITATION.cff"):
         src = REPO / name
         if src.is_dir():
             shutil.copytree(src, dest / name, symlinks=True,

@@ -8,7 +8,7 @@ displacement lever_w . z_u. Its force on the bridge (eq. 9) is
 
     F_w = F_G,w - M_w V_w'' + k_w (lever_w . z_u - V_w) + c_w (lever_w . z_u' - V_w').
 
-Models (REPRODUCTION-NOTES 6):
+Models (docs/reproduction.md §6):
 - ``moving``: F_w = F_G,w; no wheelset inertia, no units.
 - ``a``: one unit per bogie, 1 DOF (bogie bounce), car body fixed; frequency = eq. (11).
 - ``b``: one unit per bogie, 2 DOF: bogie M1 and half the car body M2/2 over Kvv, Cvv.

@@ -2,7 +2,7 @@
 
 Derived quantities follow Liu et al. (2009), section 3:
 axle load F_G = (M2/4 + M1/2 + Mw) g, car-body frequency f_vc (eq. 10), bogie frequency
-f_vb (eq. 11), train mass M_v (car bodies and bogies, REPRODUCTION-NOTES 3),
+f_vb (eq. 11), train mass M_v (car bodies and bogies, docs/reproduction.md §3),
 gamma = M_v / M_b (eq. 14), kappa = f_vb / f_b (eq. 13), critical speed v = f_b d (eq. 12).
 """
 
@@ -85,7 +85,7 @@ class VehicleType:
 
     @property
     def mass(self) -> float:
-        """Car body plus two bogies, wheelsets excluded (kg; REPRODUCTION-NOTES 3)."""
+        """Car body plus two bogies, wheelsets excluded (kg; docs/reproduction.md §3)."""
         return self.car_body_mass + 2 * self.bogie_mass
 
     @property

@@ -160,7 +160,7 @@ FIGURES = {
         f"zeta {_LINES}"),
     "figS1_pivot_sensitivity": dict(
         studies=["speed", "pivot"], var="a_max",
-        caption="Not in the paper (REPRODUCTION-NOTES 9): DAFu and maximum mid-span "
+        caption="Not in the paper (docs/reproduction.md §9): DAFu and maximum mid-span "
         "acceleration versus alpha for passenger-car bogie pivots of 19.0 m (black, the "
         "default) and 14.45 m (gray); moving load solid, vehicle model c dashed."),
 }  # fmt: skip
@@ -216,6 +216,7 @@ def archive_inputs(wildcards):
         ),
         "points": [point_file(REFERENCE_POINT)],
         "inputs": sorted({config["train"], config["bridge"], *TRAIN_TAGS}),
+        "citation": "CITATION.cff",
     }
     if config["archive"]["include_points"]:
         files["points"] = [point_file(p) for p in POINTS.values()]

@@ -2,7 +2,8 @@
 
 Snakemake `script:` job (rule archive). The archive holds <name>-<version>/ with
 studies/, tables/, figures/, points/, config.yaml (the resolved config), pip-freeze.txt,
-metadata.json and SHA256SUMS (of every other member); see workflow/scripts/rebuild.py.
+CITATION.cff, metadata.json (the citation fields of CITATION.cff and the provenance) and
+SHA256SUMS (of every other member); see workflow/scripts/rebuild.py.
 """
 
 import datetime as dt
@@ -17,6 +18,9 @@ from pathlib import Path
 import yaml
 
 LICENSE = "MIT (code); CC-BY-4.0 (data, tables and figures)"
+#: Fields of CITATION.cff carried into metadata.json (license: the archive's own, below).
+CITATION_FIELDS = ("cff-version", "title", "abstract", "authors", "version", "keywords",
+                   "references")  # fmt: skip
 
 
 def _git_commit() -> str:
@@ -31,7 +35,7 @@ def _git_commit() -> str:
 
 
 def build(groups: dict[str, list[str]], out: str, *, name: str, version: str, paper: str,
-          config: dict, figures: dict) -> None:  # fmt: skip
+          config: dict, figures: dict, citation: str = "CITATION.cff") -> None:  # fmt: skip
     """Write the archive to `out` (atomically: a temporary name, then a rename)."""
     root = Path(out).name.removesuffix(".tar.gz")
     members: dict[str, bytes] = {}
@@ -42,12 +46,15 @@ def build(groups: dict[str, list[str]], out: str, *, name: str, version: str, pa
     freeze = subprocess.run([sys.executable, "-m", "pip", "freeze"], capture_output=True,
                             text=True, check=True).stdout  # fmt: skip
     members["pip-freeze.txt"] = freeze.encode()
+    cff = yaml.safe_load(Path(citation).read_text())
+    members["CITATION.cff"] = Path(citation).read_bytes()
     metadata = {
-        "title": "Train-bridge interaction: reproduction of Liu et al. (2009)",
+        # the citation fields of CITATION.cff, so the archive cites as the repository does
+        **{key: cff[key] for key in CITATION_FIELDS if key in cff},
         "name": name,
         "version": version,
         "reference": paper,
-        "doi": "10.1016/j.jsv.2009.03.021",
+        "doi": cff["references"][0]["doi"],
         "git_commit": _git_commit(),
         "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         "license": LICENSE,
@@ -76,7 +83,7 @@ def main(smk) -> None:
     groups = {g: list(smk.input[g]) for g in ("studies", "tables", "figures", "points", "inputs")}
     build(groups, smk.output[0], name=smk.config["name"], version=smk.params.version,
           paper=smk.params.paper, config=dict(smk.config),
-          figures=dict(smk.params.figures))  # fmt: skip
+          figures=dict(smk.params.figures), citation=smk.input.citation)  # fmt: skip
     print(f"wrote {smk.output[0]}")
 
 

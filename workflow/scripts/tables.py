@@ -61,7 +61,7 @@ def table1_markdown(df: pd.DataFrame) -> str:
 
     lines = [f"# Table 1: ETR500Y dynamic characteristics ({PAPER}) and derived quantities", "",
              "Stiffness and damping in N/m and N s/m: the paper's kN/m and kN s/m is a "
-             "misprint (REPRODUCTION-NOTES 1).", "",
+             "misprint (docs/reproduction.md §1).", "",
              "| item | symbol | unit | " + " | ".join(vehicles) + " |",
              "|---|---|---|" + "---:|" * len(vehicles)]  # fmt: skip
     for _, r in per_vehicle.iterrows():
@@ -84,7 +84,7 @@ def _nearest(ds: xr.Dataset, dim: str, value: float) -> float:
 
 
 def claims(studies: dict[str, str]) -> str:
-    """The claims of REPRODUCTION-NOTES 8: the paper's statement and this pipeline's numbers.
+    """The claims of docs/reproduction.md §8: the paper's statement and this pipeline's numbers.
 
     A claim whose study is not in the configuration is listed as not confronted.
     """

@@ -1,14 +1,14 @@
 # ETR500Y high-speed train, Liu et al. (2009), Table 1 and section 3.
 # SI units throughout. Table 1 prints stiffness in kN/m and damping in kN s/m; the values are
-# read in N/m and N s/m (REPRODUCTION-NOTES 1: only that reading reproduces the paper's
+# read in N/m and N s/m (docs/reproduction.md §1: only that reading reproduces the paper's
 # f_vc = 0.49 Hz and f_vb = 4.06 Hz).
-# Axle geometry is not in the paper (REPRODUCTION-NOTES 9): locomotive bogie pivots 11.45 m,
+# Axle geometry is not in the paper (docs/reproduction.md §9): locomotive bogie pivots 11.45 m,
 # wheelbases 3.0 m from public ETR 500 data; passenger-car pivots 19.0 m assumed (typical of a
 # 26 m coach). Bogies sit symmetrically in the car length.
 name: ETR500Y
 description: Italian ETR500Y high-speed train, locomotive + 8 passenger cars + locomotive
 reference: Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib., Table 1
-g: 9.8                        # m s-2, gravitational acceleration (REPRODUCTION-NOTES 2)
+g: 9.8                        # m s-2, gravitational acceleration (docs/reproduction.md §2)
 reference_vehicle: passenger_car   # its length is d in eq. (12), its bogie f_vb is kappa's f_v
 vehicles:
   locomotive:
