@@ -17,6 +17,7 @@ from trainbridge import __version__
 REPO = Path(__file__).resolve().parents[1]
 # spelled in pieces so that this file does not name what it looks for
 NOTES = "REPRODUCTION" + "-NOTES"
+SHARED = "shared" + "/paper"
 RELATIVE = re.compile(r"(?:\.\./)+[A-Za-z0-9_.\-/]*")
 ABSOLUTE = re.compile(r"(?<![\w.:/~])/(?:work|home|root|tmp|Users)/[A-Za-z0-9_.\-/]+")
 SECTION_REF = re.compile(r"reproduction\.md §(\d+)")
@@ -48,7 +49,7 @@ def test_no_tracked_file_names_a_path_outside_the_repository():
         text = path.read_text(errors="replace")
         rel = path.relative_to(REPO)
         for n, line in enumerate(text.splitlines(), 1):
-            if NOTES in line or "shared/paper" in line:
+            if NOTES in line or SHARED in line:
                 bad.append(f"{rel}:{n}: names the team's working notes: {line.strip()}")
             for match in RELATIVE.finditer(line):
                 target = (path.parent / match.group(0)).resolve()
