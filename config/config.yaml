@@ -51,5 +51,11 @@ studies:
     sweep:
       alpha: *alpha_grid
 
+  two_span:            # figure S2: a continuous 2 x 20 m deck (FE modes), not in the paper
+    models: [moving, c]
+    bridge: config/bridges/two_span_2x20.yaml
+    sweep:
+      alpha: [{start: 0.2, stop: 1.2, step: 0.02}]
+
 archive:
   include_points: false   # true: every per-point time history goes into the archive too

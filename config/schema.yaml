@@ -69,6 +69,7 @@ properties:
           uniqueItems: true
           items: {enum: [moving, a, b, c]}
         train: {type: string, description: "train file of this study (default: the top-level train)"}
+        bridge: {type: string, description: "bridge file of this study (default: the top-level bridge)"}
         sweep:
           type: object
           minProperties: 1

@@ -26,11 +26,9 @@ def test_sprung_mass_benchmark():
         unit_damping=np.zeros((1, 1, 1)), unit_stiffness=np.full((1, 1, 1), k),
     )  # fmt: skip
     dt = 1e-4
-    res = newmark(
-        system, omega=beam.circular_frequencies(n), zeta=0.0, length=beam.length,
-        modal_amplitude=beam.modal_amplitude,
-        phi_out=beam.mode_shapes(np.array([12.5]), n), speed=25.0, dt=dt, n_steps=10000,
-    )  # fmt: skip
+    basis = beam.basis(n)
+    res = newmark(system, basis=basis, phi_out=beam.mode_shapes(np.array([12.5]), n),
+                  speed=25.0, dt=dt, n_steps=10000)  # fmt: skip
     u = res.displacement[:, 0]  # downward positive
     i = int(np.argmax(u))
     assert u[i] * 1e3 == pytest.approx(0.4185, rel=1e-3)
@@ -38,11 +36,8 @@ def test_sprung_mass_benchmark():
     # with the spring made (almost) free the bridge feels the weight alone: Frýba's series
     soft = dataclasses.replace(system, wheel_stiffness=np.array([1e-6]),
                                unit_stiffness=np.full((1, 1, 1), 1e-6))  # fmt: skip
-    res0 = newmark(
-        soft, omega=beam.circular_frequencies(n), zeta=0.0, length=beam.length,
-        modal_amplitude=beam.modal_amplitude,
-        phi_out=beam.mode_shapes(np.array([12.5]), n), speed=25.0, dt=dt, n_steps=10000,
-    )  # fmt: skip
+    res0 = newmark(soft, basis=basis, phi_out=beam.mode_shapes(np.array([12.5]), n),
+                   speed=25.0, dt=dt, n_steps=10000)  # fmt: skip
     u0, _ = moving_load_midspan(beam, np.array([0.0]), np.array([m * 9.81]), 25.0, res0.time, n)
     assert np.max(res0.displacement[:, 0]) == pytest.approx(np.max(u0), rel=1e-3)
     assert np.max(u0) > np.max(u)  # the sprung mass relieves the bridge at this speed

@@ -43,9 +43,10 @@ def test_free_vibration_tail_continues_the_record():
     short = integrate(params, case, system)
     longer = integrate(dataclasses.replace(params, free_time=1.5), case, system)
     n, dt = short.time.size, params.dt
-    tail = free_vibration_tail(
-        case.bridge, short.modal_displacement_end, short.modal_velocity_end, dt, 0.5
+    modal_tail = free_vibration_tail(
+        case.basis, short.modal_displacement_end, short.modal_velocity_end, dt, 0.5
     )
+    tail = modal_tail @ case.basis.phi(np.array([0.5 * case.bridge.length])).T[:, 0]
     ahead = longer.acceleration[n : n + tail.size, 0]
     assert np.max(np.abs(tail - ahead)) < 2e-3 * np.max(np.abs(ahead))
 

@@ -42,7 +42,7 @@ def done(tmp_path_factory) -> Path:
     """A scratch repo on which the tiny workflow has run once."""
     root = _copy_repo(tmp_path_factory.mktemp("wf"))
     dry = planned(root)
-    assert dry["simulate_point"] == 9 and dry["figure"] == 12 and dry["aggregate_study"] == 6
+    assert dry["simulate_point"] == 11 and dry["figure"] == 13 and dry["aggregate_study"] == 7
     smk(root)
     return root
 
@@ -50,9 +50,10 @@ def done(tmp_path_factory) -> Path:
 def _all_outputs(root: Path) -> list[Path]:
     figs = [f"fig{n}" for n in ("03_daf_alpha", "04_amax_alpha", "05_acc_time_spectrum",
             "06_daf_kappa", "07_amax_kappa", "08_daf_gamma", "09_amax_gamma", "10_daf_alpha_ei",
-            "11_amax_alpha_ei", "12_daf_zeta", "13_amax_zeta", "S1_pivot_sensitivity")]  # fmt: skip
+            "11_amax_alpha_ei", "12_daf_zeta", "13_amax_zeta", "S1_pivot_sensitivity",
+            "S2_two_span_alpha")]  # fmt: skip
     out = [root / f"results/figures/{f}.{e}" for f in figs for e in ("pdf", "png")]
-    studies = ["speed", "kappa", "gamma", "stiffness", "damping", "pivot"]
+    studies = ["speed", "kappa", "gamma", "stiffness", "damping", "pivot", "two_span"]
     out += [root / f"results/studies/{s}.nc" for s in studies]
     out += [root / f"results/tables/{s}.csv" for s in studies]
     out += [root / f"results/tables/{t}" for t in ("table1.csv", "table1.md", "claims.md")]
@@ -66,7 +67,7 @@ def test_every_output_exists_and_opens(done):
             xr.open_dataset(path).close()
         if path.suffix == ".png":
             assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert len(list((done / "results/points").glob("*.nc"))) == 9
+    assert len(list((done / "results/points").glob("*.nc"))) == 11
 
 
 def test_point_and_study_schema(done):
@@ -118,7 +119,7 @@ def test_editing_plotting_code_reruns_only_figures(done):
     try:
         script.write_text(original + "\n# an edit\n")
         jobs = planned(done)
-        assert jobs == {"figure": 12, "all": 1}
+        assert jobs == {"figure": 13, "all": 1}
     finally:
         script.write_text(original)
         os.utime(script, (1, 1))
@@ -130,7 +131,7 @@ def test_editing_the_core_reruns_simulations(done):
     try:
         core.write_text(original + "\n# an edit\n")
         jobs = planned(done)
-        assert jobs["simulate_point"] == 9
+        assert jobs["simulate_point"] == 11
         assert "table1" in jobs  # Table 1 follows the core's derived quantities
     finally:
         core.write_text(original)
@@ -158,7 +159,7 @@ def test_archive_and_rebuild_without_simulation(done, tmp_path):
                          text=True, check=True, env=_env(done))  # fmt: skip
     assert "verified" in out.stdout
     rebuilt = tmp_path / "x" / top / "rebuilt"
-    assert len(list((rebuilt / "figures").glob("*.png"))) == 12
+    assert len(list((rebuilt / "figures").glob("*.png"))) == 13
     original = (done / "results/tables/claims.md").read_text()
     assert (rebuilt / "tables/claims.md").read_text() == original
     # a damaged archive is refused, naming the file

@@ -35,5 +35,10 @@ studies:
     train: config/trains/etr500y_pivot14.45.yaml
     sweep:
       alpha: [1.0]
+  two_span:
+    models: [moving, c]
+    bridge: config/bridges/two_span_2x20.yaml
+    sweep:
+      alpha: [0.5, 1.0]
 archive:
   include_points: true

@@ -88,11 +88,11 @@ def moving_load_midspan(
 
 
 def free_vibration(
-    bridge: Bridge, tau: np.ndarray, q0: np.ndarray, qd0: np.ndarray
+    omega: np.ndarray, zeta: np.ndarray, tau: np.ndarray, q0: np.ndarray, qd0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact free vibration q, q', q'' (shape (tau.size, n)) of the unloaded bridge from the
-    modal state (q0, qd0) at tau = 0."""
-    w = bridge.circular_frequencies(np.size(q0))[None, :]
-    z = bridge.damping_ratio
+    modal state (q0, qd0) at tau = 0; omega (rad/s) and zeta per mode."""
+    w = np.asarray(omega, dtype=float)[None, :]
+    z = np.asarray(zeta, dtype=float)[None, :]
     q, qd = _free_state(np.asarray(tau, dtype=float)[:, None], w, z, q0[None, :], qd0[None, :])
     return q, qd, -2 * z * w * qd - w**2 * q

@@ -1,4 +1,4 @@
-"""Command line: `trainbridge simulate ...` and `trainbridge info ...`.
+"""Command line: `trainbridge simulate ...`, `trainbridge info ...`, `trainbridge modes ...`.
 
 Bad input exits with status 2 and one line on stderr naming the field; nothing is written.
 """
@@ -9,6 +9,9 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
 
 from trainbridge.errors import InputError
 from trainbridge.loadmodels import MODELS
@@ -48,7 +51,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--contact-forces", action="store_true", help="store contact forces")
     s.add_argument("--vehicle-dofs", action="store_true", help="store vehicle displacements")
     s.add_argument("--train", help="train YAML file (default: ETR500Y)")
-    s.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    s.add_argument("--bridge", help="bridge YAML file: analytic, fe or modes (default: the "
+                   "paper's 34 m bridge)")  # fmt: skip
     s.add_argument("--out", required=True, help="output NetCDF file")
     s.add_argument(
         "--attr",
@@ -57,9 +61,13 @@ def _parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="extra global attribute for the file (repeatable), e.g. code_version=...",
     )
-    i = sub.add_parser("info", help="print Table 1 and the derived quantities")
+    i = sub.add_parser("info", help="print Table 1, the bridge's modes and derived quantities")
     i.add_argument("--train", help="train YAML file (default: ETR500Y)")
     i.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    md = sub.add_parser("modes", help="print a bridge's modes and draw the first mode shapes")
+    md.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    md.add_argument("--n-modes", type=int, help="modes to list and draw (default: Eurocode)")
+    md.add_argument("--plot", help="PNG or PDF file for the mode shapes")
     return p
 
 
@@ -74,7 +82,7 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
 
 
 def _simulate(args: argparse.Namespace) -> None:
-    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
     from trainbridge.io import stack_models, write_netcdf
     from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
     from trainbridge.simulation import run
@@ -106,7 +114,7 @@ def _simulate(args: argparse.Namespace) -> None:
         for model in models
     ]  # every model checked before any simulation starts
     train = Train.from_file(args.train or DEFAULT_TRAIN_FILE)
-    bridge = Bridge.from_file(args.bridge or DEFAULT_BRIDGE_FILE)
+    bridge = load_bridge(args.bridge or DEFAULT_BRIDGE_FILE)
     results = [run(params, train=train, bridge=bridge) for params in all_params]
     ds = results[0] if len(results) == 1 else stack_models(results)
     ds.attrs.update(extra)
@@ -119,13 +127,30 @@ def _simulate(args: argparse.Namespace) -> None:
     print(f"-> {args.out}")
 
 
+def modes_table(bridge) -> str:
+    """The bridge's modes: frequency, damping ratio and the modal mass of the shape scaled
+    to a unit maximum (m L / 2 for a simply supported span), one line per mode."""
+    n = bridge.default_n_modes()
+    basis = bridge.basis(n)
+    grid = bridge.deck_grid()
+    peak = np.abs(basis.phi(grid)).max(axis=0)
+    lines = [bridge.describe(),
+             f"deck {bridge.length:g} m, mass {bridge.mass:,.0f} kg, acceleration assessed up to "
+             f"{bridge.cutoff_frequency:g} Hz ({bridge.frequency_range}): {n} modes",
+             f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'modal mass [kg]':>16}"]  # fmt: skip
+    for i in range(n):
+        lines.append(f"{i + 1:>4} {basis.frequencies[i]:>10.4f} {100 * basis.zeta[i]:>9.3f} "
+                     f"{1.0 / peak[i] ** 2:>16,.0f}")  # fmt: skip
+    return "\n".join(lines)
+
+
 def info_table(train_file: str | None = None, bridge_file: str | None = None) -> str:
     """Table 1 of the paper and the derived quantities of section 3, as text."""
-    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
     from trainbridge.train import DEFAULT_TRAIN_FILE, VEHICLE_FIELDS, Train
 
     train = Train.from_file(train_file or DEFAULT_TRAIN_FILE)
-    bridge = Bridge.from_file(bridge_file or DEFAULT_BRIDGE_FILE)
+    bridge = load_bridge(bridge_file or DEFAULT_BRIDGE_FILE)
     names = list(train.vehicles)
     lines = [f"{train.name}: " + " + ".join(train.formation), ""]
     lines.append(f"{'item':<52}{'unit':<8}" + "".join(f"{n:>16}" for n in names))
@@ -140,10 +165,12 @@ def info_table(train_file: str | None = None, bridge_file: str | None = None) ->
     for label, unit, vals in derived:
         lines.append(f"{label:<52}{unit:<8}" + "".join(f"{v:>16.4f}" for v in vals))
     v_crit = train.critical_speed(bridge)
+    lines += ["", modes_table(bridge), ""]
+    if hasattr(bridge, "bending_stiffness"):
+        lines.append(f"bridge {bridge.name}: L = {bridge.length:g} m, m = "
+                     f"{bridge.mass_per_length:g} kg/m, EI = {bridge.bending_stiffness:.4g} N m2, "
+                     f"zeta = {bridge.damping_ratio:g}")  # fmt: skip
     lines += [
-        "",
-        f"bridge {bridge.name}: L = {bridge.length:g} m, m = {bridge.mass_per_length:g} kg/m, "
-        f"EI = {bridge.bending_stiffness:.4g} N m2, zeta = {bridge.damping_ratio:g}",
         f"f_b = {bridge.f1:.4f} Hz, modes to {bridge.cutoff_frequency:g} Hz: "
         f"{bridge.default_n_modes()} (f = "
         + ", ".join(f"{f:.2f}" for f in bridge.frequencies(bridge.default_n_modes()))
@@ -157,12 +184,62 @@ def info_table(train_file: str | None = None, bridge_file: str | None = None) ->
     return "\n".join(lines)
 
 
+def _modes(args: argparse.Namespace) -> None:
+    from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
+
+    bridge = load_bridge(args.bridge or DEFAULT_BRIDGE_FILE)
+    if args.n_modes is not None and args.n_modes < 1:
+        raise InputError(f"'--n-modes' must be an integer >= 1, got {args.n_modes}")
+    if args.plot and not args.plot.endswith((".png", ".pdf")):
+        raise InputError(f"'--plot' must name a .png or .pdf file, got '{args.plot}'")
+    print(modes_table(bridge))
+    if args.plot:
+        plot_modes(bridge, args.n_modes or bridge.default_n_modes(), args.plot)
+        print(f"-> {args.plot}")
+
+
+def plot_modes(bridge, n_modes: int, path: str) -> None:
+    """Draw the first n_modes mass-normalised mode shapes along the deck (supports marked)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    basis = bridge.basis(n_modes)
+    x = np.linspace(0.0, bridge.length, 40 * len(bridge.spans) * 10 + 1)
+    phi = basis.phi(x)
+    fig, axes = plt.subplots(n_modes, 1, figsize=(7.0, 1.3 * n_modes + 0.6), sharex=True,
+                             squeeze=False)  # fmt: skip
+    for i, ax in enumerate(axes[:, 0]):
+        shape = phi[:, i] / np.abs(phi[:, i]).max()
+        ax.plot(x, -shape, color="black", linewidth=1.2)  # drawn upward positive, as one looks
+        ax.axhline(0.0, color="0.7", linewidth=0.6)
+        ax.plot(bridge.supports_x, np.zeros(bridge.supports_x.size), "^", color="0.3",
+                markersize=7)  # fmt: skip
+        ax.set_ylabel(f"mode {i + 1}\n{basis.frequencies[i]:.2f} Hz", fontsize=8)
+        ax.set_ylim(-1.25, 1.25)
+        ax.set_yticks([])
+    axes[-1, 0].set_xlabel("position along the deck x [m]")
+    axes[0, 0].set_title(
+        f"{bridge.name}: mode shapes (scaled to unit maximum, "
+        f"{100 * float(basis.zeta[0]):.3g} % damping in mode 1)",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    tmp = f"{path}.tmp{Path(path).suffix}"
+    fig.savefig(tmp, dpi=150)
+    plt.close(fig)
+    Path(tmp).replace(path)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `trainbridge` console script."""
     try:
         args = _parser().parse_args(argv)
         if args.command == "simulate":
             _simulate(args)
+        elif args.command == "modes":
+            _modes(args)
         else:
             print(info_table(args.train, args.bridge))
     except InputError as exc:

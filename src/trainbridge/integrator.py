@@ -16,7 +16,9 @@ eq. (9) into eq. (2) and the units' equations gives, per wheelset on the span,
 
 Each step solves the Newmark effective system (beta, gamma) by condensing the unit DOFs
 onto q (Schur complement): unit blocks are constant and inverted once; only the units with a
-wheelset on the span couple, so the condensed system is n x n.
+wheelset on the deck couple, so the condensed system is n x n. The mode shapes at the
+wheelsets come from the bridge's modal basis, evaluated once for the whole passage before
+the loop (`contact_table`): the kernel knows nothing of sines, elements or splines.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import numba
 import numpy as np
 
 from trainbridge.loadmodels import CouplingSystem
+from trainbridge.modal import ModalBasis
 
 
 @dataclass(frozen=True)
@@ -36,6 +39,8 @@ class NewmarkResult:
     time: np.ndarray  # (n_t,) s
     displacement: np.ndarray  # (n_t, n_out) m
     acceleration: np.ndarray  # (n_t, n_out) m s-2
+    modal_displacement: np.ndarray  # (n_t, n) q
+    modal_acceleration: np.ndarray  # (n_t, n) q''
     contact_force: np.ndarray | None  # (n_t, n_w) N, wheel on rail or bridge, downward
     unit_displacement: np.ndarray | None  # (n_t, n_z) m
     modal_displacement_end: np.ndarray  # (n,) q at the last step
@@ -71,22 +76,19 @@ def _solve(a, b):
 
 @numba.njit(cache=True)
 def _newmark_kernel(
-    dt, n_steps, speed, length, amp, omega, zeta, phi_out,
-    offset, load, mw, kw, cw, unit, lever, um, uc, uinv,
-    beta, gam, convective, record_forces, record_units,
+    dt, n_steps, omega, zeta, ptr, pair_wheel, pair_phi, pair_dphi, pair_ddphi,
+    load, mw, kw, cw, unit, lever, um, uc, uinv,
+    beta, gam, vc, record_forces, record_units,
 ):  # fmt: skip
     n = omega.size
     n_u, n_d = uinv.shape[0], uinv.shape[1]
-    n_w = offset.size
-    n_out = phi_out.shape[0]
+    n_w = load.size
     a0 = 1.0 / (beta * dt * dt)
     a1 = gam / (beta * dt)
     a2 = 1.0 / (beta * dt)
     a3 = 1.0 / (2.0 * beta) - 1.0
     a4 = gam / beta - 1.0
     a5 = dt * (gam / (2.0 * beta) - 1.0)
-    vc = speed if convective else 0.0
-    wave = np.arange(1, n + 1) * np.pi / length
     c_modal = 2.0 * zeta * omega
     k_modal = omega * omega
 
@@ -97,8 +99,8 @@ def _newmark_kernel(
     zd = np.zeros((n_u, n_d))
     zdd = np.zeros((n_u, n_d))
 
-    u_out = np.zeros((n_steps + 1, n_out))
-    a_out = np.zeros((n_steps + 1, n_out))
+    q_out = np.zeros((n_steps + 1, n))
+    qdd_out = np.zeros((n_steps + 1, n))
     f_out = np.zeros((n_steps + 1 if record_forces else 1, n_w))
     z_out = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
     if record_forces:
@@ -119,7 +121,6 @@ def _newmark_kernel(
     ddphi = np.empty(n)
 
     for step in range(n_steps):
-        t1 = (step + 1) * dt
         for i in range(n):
             pq[i] = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
             pc[i] = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
@@ -142,15 +143,12 @@ def _newmark_kernel(
             s_mat[i, i] = k_modal[i] + a0 + a1 * c_modal[i]
             rb[i] = pq[i] + c_modal[i] * pc[i]
 
-        for w in range(n_w):
-            x = speed * t1 - offset[w]
-            if x < 0.0 or x > length:
-                continue
+        for p in range(ptr[step], ptr[step + 1]):  # the wheelsets on the deck at t + dt
+            w = pair_wheel[p]
             for i in range(n):
-                sn = np.sin(wave[i] * x)
-                phi[i] = amp * sn
-                dphi[i] = amp * wave[i] * np.cos(wave[i] * x)
-                ddphi[i] = -amp * wave[i] * wave[i] * sn
+                phi[i] = pair_phi[p, i]
+                dphi[i] = pair_dphi[p, i]
+                ddphi[i] = pair_ddphi[p, i]
             phi_pq = 0.0
             phi_pc = 0.0
             dphi_pc = 0.0
@@ -226,57 +224,70 @@ def _newmark_kernel(
                 zdd[u, d] = acc
                 z[u, d] = z1
 
-        for o in range(n_out):
-            su = 0.0
-            sa = 0.0
-            for i in range(n):
-                su += phi_out[o, i] * q[i]
-                sa += phi_out[o, i] * qdd[i]
-            u_out[step + 1, o] = su
-            a_out[step + 1, o] = sa
+        for i in range(n):
+            q_out[step + 1, i] = q[i]
+            qdd_out[step + 1, i] = qdd[i]
         if record_units:
             for u in range(n_u):
                 for d in range(n_d):
                     z_out[step + 1, u * n_d + d] = z[u, d]
         if record_forces:
+            # F_w = F_G - M_w V'' + k_w (l . z - V) + c_w (l . z' - V'); V = 0 off the deck
             for w in range(n_w):
-                x = speed * t1 - offset[w]
+                f = load[w]
+                u = unit[w]
+                if u >= 0:
+                    for d in range(n_d):
+                        f += kw[w] * lever[w, d] * z[u, d] + cw[w] * lever[w, d] * zd[u, d]
+                f_out[step + 1, w] = f
+            for p in range(ptr[step], ptr[step + 1]):
+                w = pair_wheel[p]
                 vw = 0.0
                 vwd = 0.0
                 vwdd = 0.0
-                if 0.0 <= x <= length:
-                    for i in range(n):
-                        sn = np.sin(wave[i] * x)
-                        cs = np.cos(wave[i] * x)
-                        ph = amp * sn
-                        dph = amp * wave[i] * cs
-                        vw += ph * q[i]
-                        vwd += ph * qd[i] + vc * dph * q[i]
-                        vwdd += (
-                            ph * qdd[i]
-                            + 2.0 * vc * dph * qd[i]
-                            - vc * vc * wave[i] * wave[i] * ph * q[i]
-                        )
-                f = load[w] - mw[w] * vwdd
-                u = unit[w]
-                if u >= 0:
-                    lz = 0.0
-                    lzd = 0.0
-                    for d in range(n_d):
-                        lz += lever[w, d] * z[u, d]
-                        lzd += lever[w, d] * zd[u, d]
-                    f += kw[w] * (lz - vw) + cw[w] * (lzd - vwd)
-                f_out[step + 1, w] = f
-    return u_out, a_out, f_out, z_out, q, qd
+                for i in range(n):
+                    ph = pair_phi[p, i]
+                    dph = pair_dphi[p, i]
+                    vw += ph * q[i]
+                    vwd += ph * qd[i] + vc * dph * q[i]
+                    vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] + vc * vc * pair_ddphi[p, i] * q[i]
+                f_out[step + 1, w] -= mw[w] * vwdd + kw[w] * vw + cw[w] * vwd
+    return q_out, qdd_out, f_out, z_out, q, qd
+
+
+@dataclass(frozen=True)
+class ContactTable:
+    """Mode shapes at every wheelset on the deck, step by step (built once, outside the loop).
+
+    Pairs p in ptr[k]:ptr[k + 1] are the wheelsets on the deck at t = (k + 1) dt, in wheel
+    order; phi, dphi, ddphi hold phi(x), phi'(x), phi''(x) there, shape (n_pairs, n).
+    """
+
+    ptr: np.ndarray
+    wheel: np.ndarray
+    phi: np.ndarray
+    dphi: np.ndarray
+    ddphi: np.ndarray
+
+
+def contact_table(
+    basis: ModalBasis, axle_offset: np.ndarray, speed: float, dt: float, n_steps: int
+) -> ContactTable:
+    """Where every wheelset is (x = v t - offset, m) at each step, and the shapes there."""
+    t = np.arange(1, n_steps + 1) * dt
+    x = speed * t[:, None] - axle_offset[None, :]
+    on = (x >= 0.0) & (x <= basis.length)
+    step, wheel = np.nonzero(on)
+    ptr = np.searchsorted(step, np.arange(n_steps + 1)).astype(np.int64)
+    phi, dphi, ddphi = basis.shapes(x[step, wheel])
+    return ContactTable(ptr, wheel.astype(np.int64), *(np.ascontiguousarray(a)
+                                                        for a in (phi, dphi, ddphi)))  # fmt: skip
 
 
 def newmark(
     system: CouplingSystem,
     *,
-    omega: np.ndarray,
-    zeta: float,
-    length: float,
-    modal_amplitude: float,
+    basis: ModalBasis,
     phi_out: np.ndarray,
     speed: float,
     dt: float,
@@ -289,31 +300,37 @@ def newmark(
 ) -> NewmarkResult:
     """Integrate one passage from t = 0 (first axle at x = 0) over n_steps steps of dt (s).
 
-    omega: circular frequencies (rad/s) of the sine modes of a simply supported span of
-    `length` (m) with amplitude `modal_amplitude`; phi_out: (n_out, n) mode values at the
-    output points; speed in m/s. Bridge and vehicles start at rest in static equilibrium.
+    basis: the bridge's modes (frequencies, damping per mode, shapes along the deck);
+    phi_out: (n_out, n) mode values at the output points; speed in m/s. Bridge and vehicles
+    start at rest in static equilibrium.
     """
     eff = system.unit_stiffness + (gamma / (beta * dt)) * system.unit_damping
     eff = eff + system.unit_mass / (beta * dt * dt)
     uinv = np.linalg.inv(eff) if eff.shape[0] else np.zeros_like(eff)
-    u, a, f, z, q_end, qd_end = _newmark_kernel(
-        float(dt), int(n_steps), float(speed), float(length), float(modal_amplitude),
-        np.ascontiguousarray(omega, dtype=float), float(zeta),
-        np.ascontiguousarray(np.atleast_2d(phi_out), dtype=float),
-        system.axle_offset.astype(float), system.axle_load.astype(float),
+    table = contact_table(basis, system.axle_offset.astype(float), float(speed), float(dt),
+                          int(n_steps))  # fmt: skip
+    q, qdd, f, z, q_end, qd_end = _newmark_kernel(
+        float(dt), int(n_steps), np.ascontiguousarray(basis.omega, dtype=float),
+        np.ascontiguousarray(basis.zeta, dtype=float),
+        table.ptr, table.wheel, table.phi, table.dphi, table.ddphi,
+        system.axle_load.astype(float),
         system.wheel_mass.astype(float), system.wheel_stiffness.astype(float),
         system.wheel_damping.astype(float), system.wheel_unit.astype(np.int64),
         np.ascontiguousarray(system.wheel_lever, dtype=float),
         np.ascontiguousarray(system.unit_mass, dtype=float),
         np.ascontiguousarray(system.unit_damping, dtype=float),
         np.ascontiguousarray(uinv, dtype=float),
-        float(beta), float(gamma), bool(convective), bool(record_forces), bool(record_units),
+        float(beta), float(gamma), float(speed) if convective else 0.0,
+        bool(record_forces), bool(record_units),
     )  # fmt: skip
     time = np.arange(n_steps + 1) * dt
+    phi_out = np.atleast_2d(phi_out)
     return NewmarkResult(
         time=time,
-        displacement=u,
-        acceleration=a,
+        displacement=q @ phi_out.T,
+        acceleration=qdd @ phi_out.T,
+        modal_displacement=q,
+        modal_acceleration=qdd,
         contact_force=f if record_forces else None,
         unit_displacement=z if record_units else None,
         modal_displacement_end=q_end,

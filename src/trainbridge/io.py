@@ -32,36 +32,72 @@ def to_dataset(
     case: Case,
     system: CouplingSystem,
     result: NewmarkResult,
-    u_mid: np.ndarray,
-    a_mid: np.ndarray,
     a_filtered: np.ndarray,
     u_static: float,
+    a_deck_max: float,
 ) -> xr.Dataset:
-    """The simulation's Dataset (CF-style units and long_name on every variable)."""
+    """The simulation's Dataset (CF-style units and long_name on every variable).
+
+    `u_mid`, `a_mid`, `a_mid_filtered`, `daf_u` and `a_max` are at the first output point
+    (mid-span of span 1 by default); with more than one output point, `u_point`, `a_point`
+    and `a_point_filtered` hold them all on a `point` dimension (position along the deck).
+    """
     b, t = case.bridge, case.train
     down = {"positive": "down"}
+    u_mid, a_mid = result.displacement[:, 0], result.acceleration[:, 0]
+    where = "mid-span" if not b.output_points else f"x = {b.outputs[0]:g} m"
+    filt = dict(filter=f"zero-phase Butterworth, order {postprocess.FILTER_ORDER} forward-backward")
     data = {
-        "u_mid": _var("time", u_mid, "m", "mid-span vertical displacement", **down),
-        "a_mid": _var("time", a_mid, "m s-2", "mid-span vertical acceleration, unfiltered",
+        "u_mid": _var("time", u_mid, "m", f"{where} vertical displacement", **down),
+        "a_mid": _var("time", a_mid, "m s-2", f"{where} vertical acceleration, unfiltered",
                       **down),
         "a_mid_filtered": _var(
-            "time", a_filtered, "m s-2",
-            f"mid-span vertical acceleration, low-pass {b.cutoff_frequency:g} Hz", **down,
-            filter=f"zero-phase Butterworth, order {postprocess.FILTER_ORDER} forward-backward",
+            "time", a_filtered[:, 0], "m s-2",
+            f"{where} vertical acceleration, low-pass {b.cutoff_frequency:g} Hz", **down, **filt,
         ),
         "axle_offset": _var("axle", system.axle_offset, "m", "axle distance behind first axle"),
         "axle_load": _var("axle", system.axle_load, "N", "static axle load F_G"),
         "daf_u": _var((), postprocess.daf(u_mid, u_static), "1",
-                      "dynamic amplification factor of mid-span displacement"),
-        "u_static": _var((), u_static, "m", "maximum static mid-span displacement", **down),
-        "a_max": _var((), postprocess.a_max(a_filtered), "m s-2",
-                      "maximum absolute filtered mid-span acceleration"),
+                      f"dynamic amplification factor of {where} displacement"),
+        "u_static": _var((), u_static, "m", f"maximum static {where} displacement", **down),
+        "a_max": _var((), postprocess.a_max(a_filtered[:, 0]), "m s-2",
+                      f"maximum absolute filtered {where} acceleration"),
+        "a_deck_max": _var((), a_deck_max, "m s-2",
+                           "maximum absolute filtered acceleration anywhere on the deck"),
         "speed": _var((), case.speed, "m s-1", "train speed"),
         "alpha": _var((), case.speed / t.critical_speed(b), "1", "speed parameter v/(f_b d)"),
         "kappa": _var((), t.kappa(b), "1", "frequency ratio f_vb/f_b"),
         "gamma": _var((), t.gamma(b), "1", "mass ratio M_v/M_b"),
         "f_b": _var((), b.f1, "Hz", "fundamental bridge frequency"),
+        "mode_frequency": _var("mode", case.basis.frequencies, "Hz", "natural frequency"),
+        "mode_damping_ratio": _var("mode", case.basis.zeta, "1", "modal damping ratio"),
     }  # fmt: skip
+    coords = {
+        "time": _var("time", result.time, "s", "time since the first axle entered the deck"),
+        "axle": _var("axle", np.arange(1, system.axle_offset.size + 1), "1", "axle number"),
+        "mode": _var("mode", np.arange(1, case.basis.n_modes + 1), "1", "bridge mode number"),
+    }
+    if b.outputs.size > 1:
+        coords["point"] = _var("point", b.outputs, "m", "output point along the deck")
+        data["u_point"] = _var(
+            ("time", "point"),
+            result.displacement,
+            "m",
+            "vertical displacement at the output points",
+            **down,
+        )
+        data["a_point"] = _var(
+            ("time", "point"),
+            result.acceleration,
+            "m s-2",
+            "vertical acceleration at the output points, unfiltered",
+            **down,
+        )
+        data["a_point_filtered"] = _var(
+            ("time", "point"), a_filtered, "m s-2",
+            f"vertical acceleration at the output points, low-pass {b.cutoff_frequency:g} Hz",
+            **down, **filt,
+        )  # fmt: skip
     if result.contact_force is not None:
         data["contact_force"] = _var(("time", "axle"), result.contact_force, "N",
                                      "wheel-rail contact force", **down)  # fmt: skip
@@ -70,12 +106,18 @@ def to_dataset(
             ("time", "vehicle_dof"), result.unit_displacement, "m",
             "vehicle displacement from static equilibrium", **down,
         )  # fmt: skip
-    coords = {
-        "time": _var("time", result.time, "s", "time since the first axle entered the span"),
-        "axle": _var("axle", np.arange(1, system.axle_offset.size + 1), "1", "axle number"),
-    }
     if result.unit_displacement is not None:
         coords["vehicle_dof"] = ("vehicle_dof", list(system.dof_names))
+    bridge_attrs = {
+        "bridge_model": type(b).__name__,
+        "bridge_length": b.length,
+        "bridge_spans": ", ".join(f"{s:g}" for s in b.spans),
+        "bridge_damping": b.damping.description,
+    }
+    if hasattr(b, "bending_stiffness"):  # the analytic span
+        bridge_attrs.update(bridge_mass_per_length=b.mass_per_length,
+                            bridge_bending_stiffness=b.bending_stiffness)  # fmt: skip
+    bridge_attrs["bridge_damping_ratio"] = b.damping_ratio
     attrs = {
         "title": f"{params.model} passage of {t.name} over {b.name}",
         "Conventions": "CF-1.10",
@@ -84,10 +126,7 @@ def to_dataset(
         "model": params.model,
         "train": t.name,
         "bridge": b.name,
-        "bridge_length": b.length,
-        "bridge_mass_per_length": b.mass_per_length,
-        "bridge_bending_stiffness": b.bending_stiffness,
-        "bridge_damping_ratio": b.damping_ratio,
+        **bridge_attrs,
         "n_modes": case.n_modes,
         "dt": params.dt,
         "cutoff_frequency": b.cutoff_frequency,
@@ -101,7 +140,8 @@ def to_dataset(
 
 
 #: Variables that differ between load models at one parameter point.
-MODEL_VARIABLES = ("u_mid", "a_mid", "a_mid_filtered", "daf_u", "a_max", "contact_force")
+MODEL_VARIABLES = ("u_mid", "a_mid", "a_mid_filtered", "daf_u", "a_max", "a_deck_max",
+                   "u_point", "a_point", "a_point_filtered", "contact_force")  # fmt: skip
 
 
 def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
@@ -130,6 +170,12 @@ def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
     return out
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     """Write `ds` to `path` atomically: a temporary file in the same folder, then rename.
 
@@ -142,6 +188,7 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     encoding = {name: dict(ENCODING) for name, var in ds.data_vars.items() if var.ndim > 0}
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; the result is an ordinary file
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)

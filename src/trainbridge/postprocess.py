@@ -1,39 +1,40 @@
-"""Post-processing of mid-span histories: static deflection, DAF, filtered acceleration."""
+"""Post-processing: static deflection, DAF, filtered accelerations, deck maximum."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from trainbridge.analytic import free_vibration
-from trainbridge.bridge import Bridge
+from trainbridge.modal import ModalBasis
 
 #: Butterworth order of the low-pass filter (applied forward and backward: zero phase).
 FILTER_ORDER = 4
 
 
 def static_deflection(
-    bridge: Bridge,
+    basis: ModalBasis,
     axle_offset: np.ndarray,
     axle_load: np.ndarray,
-    n_modes: int,
-    x: float | None = None,
+    x: float,
     step: float = 0.001,
 ) -> float:
-    """Maximum static deflection u_sta (m, downward) at x (default mid-span).
+    """Maximum static deflection u_sta (m, downward) at x (m) as the train crosses the deck.
 
-    The static modal solution q_n = sum_i F_i phi_n(x_i) / omega_n^2 uses the same n_modes
-    as the dynamic run, so DAF_u -> 1 as the speed -> 0 exactly. The train front is placed
+    The static modal solution q_n = sum_i F_i phi_n(x_i) / omega_n^2 uses the same modes as
+    the dynamic run, so DAF_u -> 1 as the speed -> 0 exactly. The train front is placed
     on a 0.1 m grid, then every near-maximum is refined to `step` metres.
     """
-    x = 0.5 * bridge.length if x is None else x
-    weights = bridge.mode_shapes(np.array(x), n_modes) / bridge.circular_frequencies(n_modes) ** 2
+    weights = basis.phi(np.array(x)) / basis.omega**2
 
     def deflection(front: np.ndarray) -> np.ndarray:
         positions = front[:, None] - axle_offset[None, :]  # (n_pos, n_axle)
-        return (bridge.mode_shapes(positions, n_modes) @ weights) @ axle_load
+        on = (positions >= 0.0) & (positions <= basis.length)  # only axles on the deck load it
+        influence = np.zeros(positions.shape)
+        influence[on] = basis.phi(positions[on]) @ weights
+        return influence @ axle_load
 
     coarse = 0.1
-    front = np.arange(0.0, axle_offset[-1] + bridge.length + coarse, coarse)
+    front = np.arange(0.0, axle_offset[-1] + basis.length + coarse, coarse)
     values = deflection(front)
     best = float(values.max())
     candidates = np.argsort(values)[-8:]
@@ -96,17 +97,17 @@ def spectrum(acc: np.ndarray, dt: float, resolution: float = 0.01) -> tuple[np.n
 
 
 def free_vibration_tail(
-    bridge: Bridge,
-    q_end: np.ndarray,
-    qd_end: np.ndarray,
-    dt: float,
-    duration: float,
-    x: float | None = None,
+    basis: ModalBasis, q_end: np.ndarray, qd_end: np.ndarray, dt: float, duration: float
 ) -> np.ndarray:
-    """Acceleration (m s-2) at x (default mid-span) over `duration` s after the record end,
-    once the train has left: each mode vibrates freely from its final state (exact)."""
-    x = 0.5 * bridge.length if x is None else x
-    n = q_end.size
+    """Modal accelerations q'' (shape (n_tail, n), m s-2 per unit shape) over `duration` s
+    after the record end, once the train has left: each mode vibrates freely from its
+    final state (exact)."""
     tau = np.arange(1, round(duration / dt) + 1) * dt
-    _, _, qdd = free_vibration(bridge, tau, q_end, qd_end)
-    return qdd @ bridge.mode_shapes(np.array(x), n)
+    return free_vibration(basis.omega, basis.zeta, tau, q_end, qd_end)[2]
+
+
+def deck_maximum(acc_modal_filtered: np.ndarray, phi_grid: np.ndarray) -> float:
+    """Peak absolute filtered acceleration anywhere on the deck (m s-2), EN 1990 A2.4.4.2.1:
+    the maximum over time of |sum_n phi_n(x) q''_n(t)| over the points x of phi_grid
+    (n_grid, n)."""
+    return float(np.max(np.abs(acc_modal_filtered @ phi_grid.T)))

@@ -10,11 +10,12 @@ import numpy as np
 import xarray as xr
 
 from trainbridge import postprocess
-from trainbridge.bridge import DEFAULT_BRIDGE_FILE, Bridge
+from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
 from trainbridge.errors import InputError
 from trainbridge.integrator import NewmarkResult, newmark
 from trainbridge.io import to_dataset
 from trainbridge.loadmodels import CouplingSystem, assemble
+from trainbridge.modal import ModalBasis
 from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
 from trainbridge.train import DEFAULT_TRAIN_FILE, Train
 
@@ -33,29 +34,33 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Case:
-    """The resolved bridge, train and speed of one simulation."""
+    """The resolved bridge (with its modal basis), train and speed of one simulation."""
 
-    bridge: Bridge
+    bridge: BridgeBase
     train: Train
     speed: float  # m/s
     n_modes: int
     scale: dict[str, float]
+    basis: ModalBasis
 
 
 def resolve(
     params: SimulationParameters,
     train: Train | str | Path | None = None,
-    bridge: Bridge | str | Path | None = None,
+    bridge: BridgeBase | str | Path | None = None,
 ) -> Case:
     """Apply the parameter handles of sections 3.1-3.5 to the reference bridge and train."""
     base_bridge = (
-        bridge if isinstance(bridge, Bridge) else Bridge.from_file(bridge or DEFAULT_BRIDGE_FILE)
+        bridge if isinstance(bridge, BridgeBase) else load_bridge(bridge or DEFAULT_BRIDGE_FILE)
     )
     base_train = train if isinstance(train, Train) else Train.from_file(train or DEFAULT_TRAIN_FILE)
     new_bridge = base_bridge.with_ei_factor(params.ei_factor)
     if params.zeta is not None:
         new_bridge = new_bridge.with_damping_ratio(params.zeta)
     kappa_target = params.kappa if params.kappa is not None else base_train.kappa(base_bridge)
+    if params.gamma is not None and not math.isfinite(new_bridge.mass):
+        raise InputError(f"'gamma' needs the bridge mass: bridge '{new_bridge.name}' does not "
+                         "give it (total_mass or mass_per_length in its modes file)")  # fmt: skip
     m_factor = 1.0 if params.gamma is None else params.gamma / base_train.gamma(new_bridge)
     k_factor = m_factor * (kappa_target / base_train.kappa(new_bridge)) ** 2
     c_factor = math.sqrt(k_factor * m_factor) if params.keep_damping_ratio else 1.0
@@ -72,20 +77,22 @@ def resolve(
             f"filter needs dt < {1 / fs_needed:g} s"
         )
     scale = {"mass_factor": m_factor, "stiffness_factor": k_factor, "damping_factor": c_factor}
-    return Case(new_bridge, new_train, speed, n_modes, scale)
+    return Case(new_bridge, new_train, speed, n_modes, scale, new_bridge.basis(n_modes))
 
 
 def simulate(
     model: str,
     *,
     train: Train | str | Path | None = None,
-    bridge: Bridge | str | Path | None = None,
+    bridge: BridgeBase | str | Path | None = None,
     **kwargs,
 ) -> xr.Dataset:
     """Simulate one passage; keyword arguments are the fields of SimulationParameters.
 
-    Returns the Dataset of `trainbridge.io.to_dataset` (mid-span u, a, filtered a, DAF_u,
-    u_static, a_max, axle geometry, every parameter as an attribute).
+    `bridge`: a bridge object or a bridge file (analytic, fe or modes; default: the paper's
+    34 m span). Returns the Dataset of `trainbridge.io.to_dataset` (u, a, filtered a at the
+    first output point, DAF_u, u_static, a_max, the deck maximum a_deck_max, the modal basis,
+    axle geometry, every parameter as an attribute).
     """
     params = SimulationParameters(model=model, **kwargs)
     return run(params, train=train, bridge=bridge)
@@ -94,7 +101,7 @@ def simulate(
 def run(
     params: SimulationParameters,
     train: Train | str | Path | None = None,
-    bridge: Bridge | str | Path | None = None,
+    bridge: BridgeBase | str | Path | None = None,
 ) -> xr.Dataset:
     """simulate() for a ready SimulationParameters."""
     case = resolve(params, train, bridge)
@@ -109,19 +116,17 @@ def integrate(
 ) -> NewmarkResult:
     """Newmark integration of one passage of `system` over `case.bridge`.
 
-    Outputs at mid-span unless `phi_out` (n_out x n mode values) is given. The run ends
-    `params.free_time` after the last axle has left the span.
+    Outputs at the bridge's output points (default: every mid-span) unless `phi_out`
+    (n_out x n mode values) is given. The run ends `params.free_time` after the last axle
+    has left the deck.
     """
-    b, n = case.bridge, case.n_modes
+    b, basis = case.bridge, case.basis
     t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
     if phi_out is None:
-        phi_out = b.mode_shapes(np.array([0.5 * b.length]), n)
+        phi_out = basis.phi(b.outputs)
     return newmark(
         system,
-        omega=b.circular_frequencies(n),
-        zeta=b.damping_ratio,
-        length=b.length,
-        modal_amplitude=b.modal_amplitude,
+        basis=basis,
         phi_out=phi_out,
         speed=case.speed,
         dt=params.dt,
@@ -136,27 +141,31 @@ def passage(params: SimulationParameters, case: Case, system: CouplingSystem) ->
     """Integrate one passage of `system` over `case.bridge` and post-process it.
 
     The lower-level entry for custom coupling systems (e.g. a single sprung mass).
+    Accelerations are low-pass filtered mode by mode (the filter is linear), with each
+    mode's exact free vibration after the record appended, then combined at the output
+    points and on the deck grid.
     """
-    b, n = case.bridge, case.n_modes
+    b, basis = case.bridge, case.basis
     result = integrate(params, case, system)
-    u_mid = result.displacement[:, 0]
-    a_mid = result.acceleration[:, 0]
     tail = postprocess.free_vibration_tail(
-        b,
+        basis,
         result.modal_displacement_end,
         result.modal_velocity_end,
         params.dt,
         duration=max(1.0, 20.0 / b.cutoff_frequency),
     )
-    a_filt = postprocess.lowpass(a_mid, params.dt, b.cutoff_frequency, tail=tail)
-    u_sta = postprocess.static_deflection(b, system.axle_offset, system.axle_load, n)
+    acc_f = postprocess.lowpass(result.modal_acceleration, params.dt, b.cutoff_frequency,
+                                tail=tail)  # fmt: skip
+    outputs = b.outputs
+    a_filt = acc_f @ basis.phi(outputs).T
+    u_sta = postprocess.static_deflection(basis, system.axle_offset, system.axle_load,
+                                          float(outputs[0]))  # fmt: skip
     return to_dataset(
         params=params,
         case=case,
         system=system,
         result=result,
-        u_mid=u_mid,
-        a_mid=a_mid,
         a_filtered=a_filt,
         u_static=u_sta,
+        a_deck_max=postprocess.deck_maximum(acc_f, basis.phi(b.deck_grid())),
     )

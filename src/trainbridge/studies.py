@@ -56,17 +56,23 @@ def expand_values(spec: list[Any], where: str) -> list[float]:
 
 @dataclass(frozen=True)
 class Point:
-    """One parameter point: the simulation parameters and the train's tag ('' = default)."""
+    """One parameter point: the simulation parameters and the tags of its train and bridge
+    files ('' = the config's default train or bridge)."""
 
     params: tuple[tuple[str, float], ...]
     train: str
     models: tuple[str, ...] = field(default=(), compare=False)
+    bridge: str = ""
 
     @property
     def name(self) -> str:
         d = dict(self.params)
         parts = [f"{_TAGS[p]}{fmt(d[p])}" for p in PARAMETERS if p in d]
-        return "_".join(parts) + (f"_t-{self.train}" if self.train else "")
+        return (
+            "_".join(parts)
+            + (f"_t-{self.train}" if self.train else "")
+            + (f"_b-{self.bridge}" if self.bridge else "")
+        )
 
     def cli_args(self) -> list[str]:
         """The point's parameters as `trainbridge simulate` options."""
@@ -85,15 +91,20 @@ class Study:
     sweep: dict[str, list[float]]
     points: dict[tuple[float, ...], Point]  # sweep values (in sweep order) -> point
     train: str
+    bridge: str = ""
 
     @property
     def dims(self) -> list[str]:
         return list(self.sweep)
 
 
-def build_studies(config: dict[str, Any], train_tags: dict[str, str]) -> dict[str, Study]:
-    """Every study of a validated config; `train_tags` maps train files to name tags
-    ('' for the default train)."""
+def build_studies(
+    config: dict[str, Any],
+    train_tags: dict[str, str],
+    bridge_tags: dict[str, str] | None = None,
+) -> dict[str, Study]:
+    """Every study of a validated config; `train_tags` and `bridge_tags` map train and bridge
+    files to name tags ('' for the config's default train and bridge)."""
     reference = {k: float(v) for k, v in config["reference"].items() if v is not None}
     studies = {}
     for name, spec in config["studies"].items():
@@ -104,6 +115,8 @@ def build_studies(config: dict[str, Any], train_tags: dict[str, str]) -> dict[st
             raise InputError(f"{where}.sweep: give 'alpha' or 'speed_kmh', not both")
         train = spec.get("train") or config["train"]
         tag = train_tags[train]
+        bridge = spec.get("bridge") or config.get("bridge", "")
+        bridge_tag = (bridge_tags or {}).get(bridge, "")
         points = {}
         for combo in itertools.product(*sweep.values()):
             params = dict(reference)
@@ -113,8 +126,8 @@ def build_studies(config: dict[str, Any], train_tags: dict[str, str]) -> dict[st
             ordered = tuple(
                 (p, params[p]) for p in PARAMETERS if p in params and NEUTRAL.get(p) != params[p]
             )
-            points[combo] = Point(ordered, tag, models)
-        studies[name] = Study(name, models, sweep, points, train)
+            points[combo] = Point(ordered, tag, models, bridge_tag)
+        studies[name] = Study(name, models, sweep, points, train, bridge)
     return studies
 
 
@@ -126,6 +139,6 @@ def merge_points(points: Iterable[Point]) -> dict[str, Point]:
         first.setdefault(point.name, point)
         merged.setdefault(point.name, set()).update(point.models)
     return {
-        name: Point(p.params, p.train, tuple(m for m in MODEL_ORDER if m in merged[name]))
+        name: Point(p.params, p.train, tuple(m for m in MODEL_ORDER if m in merged[name]), p.bridge)
         for name, p in sorted(first.items())
     }

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from trainbridge._fields import load_yaml, positive
-from trainbridge.bridge import DATA_DIR, Bridge
+from trainbridge.bridge import DATA_DIR, BridgeBase
 from trainbridge.errors import InputError
 
 DEFAULT_TRAIN_FILE = DATA_DIR / "etr500y.yaml"
@@ -178,15 +178,15 @@ class Train:
         """d in eq. (12) (m)."""
         return self.reference.length
 
-    def kappa(self, bridge: Bridge) -> float:
+    def kappa(self, bridge: BridgeBase) -> float:
         """Frequency ratio kappa = f_vb / f_b, eq. (13)."""
         return self.reference.f_vb / bridge.f1
 
-    def gamma(self, bridge: Bridge) -> float:
+    def gamma(self, bridge: BridgeBase) -> float:
         """Mass ratio gamma = M_v / M_b, eq. (14)."""
         return self.total_mass / bridge.mass
 
-    def critical_speed(self, bridge: Bridge) -> float:
+    def critical_speed(self, bridge: BridgeBase) -> float:
         """Speed at alpha = 1, v = f_b d (m/s), eq. (12)."""
         return bridge.f1 * self.characteristic_length
 

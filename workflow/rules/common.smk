@@ -14,21 +14,43 @@ shell.prefix(f'set -euo pipefail; PATH="{Path(sys.executable).parent}:$PATH"; ')
 
 
 def _check_files(cfg):
-    """Train and bridge files exist and are valid, before any job starts."""
-    from trainbridge.bridge import Bridge
+    """Train and bridge files exist and are valid, before any job starts.
+
+    Returns the name tags of the train files and of the bridge files ('' for the
+    config's default train and bridge; other files are tagged by their stem).
+    """
+    from trainbridge.bridge import load_bridge
     from trainbridge.train import Train
 
     trains = {
         cfg["train"],
         *(s["train"] for s in cfg["studies"].values() if s.get("train")),
     }
+    bridges = {
+        cfg["bridge"],
+        *(s["bridge"] for s in cfg["studies"].values() if s.get("bridge")),
+    }
     try:
-        Bridge.from_file(cfg["bridge"])
+        for path in sorted(bridges):
+            load_bridge(path)
         for path in sorted(trains):
             Train.from_file(path)
     except InputError as exc:
         raise ValueError(f"config: {exc}") from None
-    return {t: "" if t == cfg["train"] else Path(t).stem for t in trains}
+    return (
+        {t: "" if t == cfg["train"] else Path(t).stem for t in trains},
+        {b: "" if b == cfg["bridge"] else Path(b).stem for b in bridges},
+    )
+
+
+def _bridge_files(path):
+    """A bridge file and, for imported modes, the data file it names."""
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text())
+    if data.get("model") == "modes":
+        return [path, str(Path(path).parent / data["file"])]
+    return [path]
 
 
 def _code_version():
@@ -47,10 +69,11 @@ def _code_version():
     return digest.hexdigest()[:16]
 
 
-TRAIN_TAGS = _check_files(config)
+TRAIN_TAGS, BRIDGE_TAGS = _check_files(config)
 TRAIN_FILES = {tag: path for path, tag in TRAIN_TAGS.items()}
+BRIDGE_FILES = {tag: path for path, tag in BRIDGE_TAGS.items()}
 try:
-    STUDIES = build_studies(config, TRAIN_TAGS)
+    STUDIES = build_studies(config, TRAIN_TAGS, BRIDGE_TAGS)
 except InputError as exc:
     raise ValueError(str(exc)) from None
 REFERENCE_POINT = Point(
@@ -87,6 +110,15 @@ def point_file(point):
     return f"results/points/{point.name}.nc"
 
 
+def point_inputs(wildcards):
+    """The train and bridge files of a point: editing one reruns its points."""
+    point = POINTS[wildcards.point]
+    return {
+        "train": TRAIN_FILES[point.train],
+        "bridge": _bridge_files(BRIDGE_FILES[point.bridge]),
+    }
+
+
 def sim_args(wildcards):
     """`trainbridge simulate` options of one point (model list, parameters, settings)."""
     point = POINTS[wildcards.point]
@@ -99,7 +131,7 @@ def sim_args(wildcards):
         args.append("--no-convective")
     if not sim["keep_damping_ratio"]:
         args.append("--fixed-damping")
-    args += ["--train", TRAIN_FILES[point.train], "--bridge", config["bridge"]]
+    args += ["--train", TRAIN_FILES[point.train], "--bridge", BRIDGE_FILES[point.bridge]]
     return " ".join(args)
 
 
@@ -163,6 +195,13 @@ FIGURES = {
         caption="Not in the paper (docs/reproduction.md §9): DAFu and maximum mid-span "
         "acceleration versus alpha for passenger-car bogie pivots of 19.0 m (black, the "
         "default) and 14.45 m (gray); moving load solid, vehicle model c dashed."),
+    "figS2_two_span_alpha": dict(
+        studies=["two_span"], var="a_max",
+        caption="Not in the paper: a continuous 2 x 20 m deck (config/bridges/"
+        "two_span_2x20.yaml, FE modes) under the ETR500Y, moving load (solid) and vehicle "
+        "model c (dashed), against the speed parameter alpha = v / (f_b d): (a) DAFu at "
+        "mid-span of span 1; (b) maximum filtered acceleration at mid-span of span 1 (black) "
+        "and anywhere on the deck (gray), as EN 1990 A2.4.4.2.1 asks."),
 }  # fmt: skip
 FIGURES = {k: v for k, v in FIGURES.items() if all(s in STUDIES for s in v["studies"])}
 FIGURES["fig05_acc_time_spectrum"]["point"] = REFERENCE_POINT.name
@@ -191,6 +230,7 @@ def study_grid(wildcards):
             for values, p in study.points.items()
         ],
         "train": study.train,
+        "bridge": study.bridge,
     }
 
 
@@ -215,7 +255,9 @@ def archive_inputs(wildcards):
             "results/figures/{fig}.{ext}", fig=FIGURES, ext=["pdf", "png"]
         ),
         "points": [point_file(REFERENCE_POINT)],
-        "inputs": sorted({config["train"], config["bridge"], *TRAIN_TAGS}),
+        "inputs": sorted(
+            {config["train"], *TRAIN_TAGS, *(f for b in BRIDGE_TAGS for f in _bridge_files(b))}
+        ),
         "citation": "CITATION.cff",
     }
     if config["archive"]["include_points"]:

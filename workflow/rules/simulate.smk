@@ -2,6 +2,8 @@
 
 
 rule simulate_point:
+    input:
+        unpack(point_inputs),
     output:
         "results/points/{point}.nc",
     log:

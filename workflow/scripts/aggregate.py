@@ -14,6 +14,7 @@ from trainbridge.io import write_netcdf
 SCALARS = {
     "daf_u": ("1", "dynamic amplification factor of mid-span displacement"),
     "a_max": ("m s-2", "maximum absolute filtered mid-span acceleration"),
+    "a_deck_max": ("m s-2", "maximum absolute filtered acceleration anywhere on the deck"),
 }
 # study variable: (variable in the point file, units, long_name)
 SHARED = {
@@ -73,6 +74,7 @@ def aggregate(grid: dict) -> xr.Dataset:
         "title": f"study {grid['name']}: {', '.join(models)} over {' x '.join(dims)}",
         "study": grid["name"],
         "train_file": grid["train"],
+        "bridge_file": grid.get("bridge", ""),
         "code_version": code_version,
         "trainbridge_version": tb_version,
         "points": ",".join(Path(p["file"]).stem for p in grid["points"]),

@@ -138,6 +138,27 @@ def draw_pivot(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
         _finish(fig, out, caption)
 
 
+def draw_two_span(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure S2: the 2 x 20 m continuous deck, DAF_u and mid-span / deck-maximum a_max."""
+    with xr.open_dataset(inputs["two_span"]) as ds:
+        fig, (ax_u, ax_a) = _new(2, width=5.0)
+        for model, ls in (("moving", "-"), ("c", "--")):
+            if model not in ds.model:
+                continue
+            label = STYLE[model]["label"]
+            one = ds.sel(model=model)
+            ax_u.plot(ds.alpha, one.daf_u, color="black", linestyle=ls, label=label)
+            ax_a.plot(ds.alpha, one.a_max, color="black", linestyle=ls,
+                      label=f"{label}, mid-span 1")  # fmt: skip
+            ax_a.plot(ds.alpha, one.a_deck_max, color="0.55", linestyle=ls,
+                      label=f"{label}, deck maximum")  # fmt: skip
+        _decorate(ax_u, LABELS["alpha"], r"DAF$_u$ at mid-span 1 [-]", legend_size=7)
+        _decorate(ax_a, LABELS["alpha"], r"max. filtered acceleration [m/s$^2$]", legend_size=7)
+        ax_u.set_title("(a)", fontsize=9)
+        ax_a.set_title("(b)", fontsize=9)
+        _finish(fig, out, caption)
+
+
 DRAW: dict[str, Callable] = {
     "fig03_daf_alpha": _one_sweep("alpha", "daf_u"),
     "fig04_amax_alpha": _one_sweep("alpha", "a_max"),
@@ -151,6 +172,7 @@ DRAW: dict[str, Callable] = {
     "fig12_daf_zeta": _one_sweep("zeta", "daf_u", scale=100.0),
     "fig13_amax_zeta": _one_sweep("zeta", "a_max", scale=100.0),
     "figS1_pivot_sensitivity": draw_pivot,
+    "figS2_two_span_alpha": draw_two_span,
 }
 
 

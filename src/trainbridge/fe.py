@@ -1,0 +1,350 @@
+"""Finite-element bridge: an Euler-Bernoulli beam over one or more spans.
+
+Cubic Hermite elements (two DOFs per node: deflection v, downward, and slope theta = dv/dx)
+with the consistent mass matrix; element length at most `element_length` (default 0.5 m,
+and at least 20 elements per span). Supports sit at the span ends, left to right:
+
+    pinned                v = 0
+    clamped               v = 0, theta = 0
+    free                  nothing
+    {spring: k}           vertical spring k (N/m)
+    {rotational_spring: k}  v = 0 and a rotational spring k (N m/rad)
+    {spring: k, rotational_spring: kr}  both springs
+
+Modes from scipy.linalg.eigh on (K, M), only the subset needed, mass-normalised
+(phi^T M phi = 1). Inside an element the shapes are the Hermite interpolants of the nodal
+values (trainbridge.modal.HermiteBasis).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from trainbridge import damping as damping_rules
+from trainbridge._fields import as_number
+from trainbridge.bridge import (
+    BridgeBase,
+    _check_factor,
+    _check_range,
+    _only,
+    damping_of,
+    frequency_range_of,
+    output_points_of,
+)
+from trainbridge.errors import InputError
+from trainbridge.modal import HermiteBasis, ModalBasis
+
+SUPPORT_TYPES = ("pinned", "clamped", "free", "{spring: k}", "{rotational_spring: k}")
+FIXED = math.inf
+
+
+@dataclass(frozen=True)
+class Section:
+    """Mass per length m (kg/m) and bending stiffness EI (N m2) from x0 to x1 (m)."""
+
+    x0: float
+    x1: float
+    mass_per_length: float
+    bending_stiffness: float
+
+
+@dataclass(frozen=True)
+class Support:
+    """Vertical and rotational stiffness of a support (N/m, N m/rad); inf = fixed."""
+
+    vertical: float
+    rotational: float = 0.0
+
+    @property
+    def label(self) -> str:
+        def one(k: float, unit: str) -> str:
+            return "fixed" if k == FIXED else f"{k:g} {unit}"
+
+        if self.vertical == FIXED and self.rotational == 0:
+            return "pinned"
+        if self.vertical == FIXED and self.rotational == FIXED:
+            return "clamped"
+        if self.vertical == 0 and self.rotational == 0:
+            return "free"
+        return f"vertical {one(self.vertical, 'N/m')}, rotational {one(self.rotational, 'N m/rad')}"
+
+
+@dataclass(frozen=True)
+class FEBridge(BridgeBase):
+    """Euler-Bernoulli beam over `spans` (m) with `sections` and `supports` (one per span end)."""
+
+    span_lengths: tuple[float, ...]
+    sections: tuple[Section, ...]
+    supports: tuple[Support, ...]
+    damping: damping_rules.Damping
+    name: str = "fe-bridge"
+    frequency_range: str = "en1991-2"
+    output_points: tuple[float, ...] = ()
+    element_length: float = 0.5
+
+    def __post_init__(self) -> None:
+        where = f"bridge '{self.name}'"
+        if not self.span_lengths:
+            raise InputError(f"{where}: field 'spans' must list at least one span length (m)")
+        for i, s in enumerate(self.span_lengths):
+            if not (math.isfinite(s) and s > 0):
+                raise InputError(f"{where}: field 'spans' must hold lengths > 0 (m), "
+                                 f"got spans[{i}] = {s!r}")  # fmt: skip
+        if len(self.supports) != len(self.span_lengths) + 1:
+            raise InputError(f"{where}: field 'supports' must list {len(self.span_lengths) + 1} "
+                             f"supports (one per span end), got {len(self.supports)}")  # fmt: skip
+        n_vertical = sum(s.vertical > 0 for s in self.supports)
+        n_rotational = sum(s.rotational > 0 for s in self.supports)
+        if n_vertical == 0 or (n_vertical == 1 and n_rotational == 0):
+            raise InputError(f"{where}: the supports {[s.label for s in self.supports]} make a "
+                             "mechanism: give at least two vertical supports, or one that is "
+                             "also clamped")  # fmt: skip
+        if not (math.isfinite(self.element_length) and self.element_length > 0):
+            raise InputError(f"{where}: field 'element_length' must be > 0 (m)")
+        _check_range(self.frequency_range, where)
+
+    # --- geometry and mass
+    @property
+    def length(self) -> float:
+        """Deck length over all spans (m)."""
+        return float(sum(self.spans))
+
+    @property
+    def spans(self) -> tuple[float, ...]:
+        return self.span_lengths
+
+    @property
+    def mass(self) -> float:
+        """Total mass of the deck (kg)."""
+        return float(sum((s.x1 - s.x0) * s.mass_per_length for s in self.sections))
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """Node positions (m): supports and section ends, every element <= element_length."""
+        return _mesh(self.span_lengths, self.sections, self.element_length)[0]
+
+    def _eigen(self, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
+        """omega (rad/s) and full mass-normalised DOF vectors (2 n_nodes, n) of n modes."""
+        # a dozen modes at a time (cached), never more than the fewest free DOFs can give
+        fewest_free = 2 * self.nodes.size - 2 * len(self.supports)
+        n = max(n_modes, min(12 * math.ceil(n_modes / 12), fewest_free))
+        omega, full = _eigen(self.span_lengths, self.sections, self.supports, self.element_length,
+                             n, self.name)  # fmt: skip
+        return omega[:n_modes], full[:, :n_modes]
+
+    def frequencies(self, n_modes: int) -> np.ndarray:
+        """f_n (Hz) of modes 1..n_modes."""
+        return self._eigen(n_modes)[0] / (2 * np.pi)
+
+    def _shapes_basis(self, n_modes: int) -> ModalBasis:
+        omega, full = self._eigen(n_modes)
+        return HermiteBasis(omega, np.zeros(n_modes), self.length, self.nodes,
+                            np.ascontiguousarray(full[0::2]),
+                            np.ascontiguousarray(full[1::2]))  # fmt: skip
+
+    def with_ei_factor(self, factor: float) -> FEBridge:
+        """The same bridge with EI multiplied by `factor` everywhere (section 3.4)."""
+        _check_factor(factor)
+        sections = tuple(dataclasses.replace(s, bending_stiffness=s.bending_stiffness * factor)
+                         for s in self.sections)  # fmt: skip
+        return dataclasses.replace(self, sections=sections)
+
+    @classmethod
+    def from_data(cls, data: dict[str, Any], where: str, name: str) -> FEBridge:
+        """An FE bridge from a parsed bridge file (`model: fe`)."""
+        _only(data, {"model", "name", "description", "spans", "mass_per_length",
+                     "bending_stiffness", "sections", "supports", "damping_ratio", "damping",
+                     "frequency_range", "output_points", "element_length"}, where)  # fmt: skip
+        spans = data.get("spans")
+        if not isinstance(spans, list) or not spans:
+            raise InputError(f"{where}: field 'spans' must list the span lengths (m), "
+                             "e.g. [20, 20]")  # fmt: skip
+        spans = [_number(s, f"{where}: field 'spans[{i}]'", "m") for i, s in enumerate(spans)]
+        length = sum(spans)
+        sections = _sections(data, where, spans)
+        supports = _supports(data.get("supports"), where, len(spans))
+        element_length = _number(data.get("element_length", 0.5),
+                                 f"{where}: field 'element_length'", "m")  # fmt: skip
+        fields = dict(
+            damping=damping_of(data, where, max(spans)),  # Table 6.6 at the largest span
+            frequency_range=frequency_range_of(data, where),
+            output_points=output_points_of(data, where, length),
+        )
+        try:
+            return cls(span_lengths=tuple(spans), sections=sections, supports=supports,
+                       name=name, element_length=float(element_length), **fields)  # fmt: skip
+        except InputError as exc:
+            raise InputError(f"{where}: {str(exc).split(': ', 1)[-1]}") from None
+
+
+def _element_matrices(h: float, m: float, ei: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness (N/m) and consistent mass (kg) of a Hermite beam element of length h,
+    DOFs (v0, theta0, v1, theta1)."""
+    k = np.array(
+        [
+            [12, 6 * h, -12, 6 * h],
+            [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+            [-12, -6 * h, 12, -6 * h],
+            [6 * h, 2 * h * h, -6 * h, 4 * h * h],
+        ]
+    )
+    mass = np.array(
+        [
+            [156, 22 * h, 54, -13 * h],
+            [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+            [54, 13 * h, 156, -22 * h],
+            [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
+        ]
+    )
+    return ei / h**3 * k, m * h / 420 * mass
+
+
+@lru_cache(maxsize=32)
+def _mesh(spans: tuple[float, ...], sections: tuple[Section, ...], element_length: float
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """Nodes (m) and the global K (N/m), M (kg) of the beam, supports not yet applied."""
+    ends = np.concatenate([[0.0], np.cumsum(spans)])
+    breaks = np.unique(np.concatenate([ends, [s.x0 for s in sections], [s.x1 for s in sections]]))
+    h_max = min(element_length, min(spans) / 20.0)
+    parts = [np.linspace(a, b, max(1, math.ceil((b - a) / h_max - 1e-9)) + 1)[:-1]
+             for a, b in itertools.pairwise(breaks)]  # fmt: skip
+    x = np.concatenate([*parts, [breaks[-1]]])
+    n_dof = 2 * x.size
+    k_glob = np.zeros((n_dof, n_dof))
+    m_glob = np.zeros((n_dof, n_dof))
+    for e, (h, xm) in enumerate(zip(np.diff(x), 0.5 * (x[:-1] + x[1:]), strict=True)):
+        sec = next(s for s in sections if s.x0 <= xm <= s.x1)
+        m, ei = sec.mass_per_length, sec.bending_stiffness
+        ke, me = _element_matrices(h, m, ei)
+        idx = slice(2 * e, 2 * e + 4)
+        k_glob[idx, idx] += ke
+        m_glob[idx, idx] += me
+    return x, k_glob, m_glob
+
+
+@lru_cache(maxsize=32)
+def _eigen(
+    spans: tuple[float, ...],
+    sections: tuple[Section, ...],
+    supports: tuple[Support, ...],
+    element_length: float,
+    n_modes: int,
+    name: str,
+) -> tuple[np.ndarray, np.ndarray]:
+    """omega (rad/s) and full mass-normalised DOF vectors (2 n_nodes, n) of the first n modes
+    (cached: the damping and EI handles make new bridge objects with the same matrices)."""
+    from scipy.linalg import eigh
+
+    x, k_glob, m_glob = _mesh(spans, sections, element_length)
+    k_glob = k_glob.copy()
+    fixed = []
+    ends = np.concatenate([[0.0], np.cumsum(spans)])
+    for xs, sup in zip(ends, supports, strict=True):
+        node = int(np.argmin(np.abs(x - xs)))
+        for dof, k in ((2 * node, sup.vertical), (2 * node + 1, sup.rotational)):
+            if k == FIXED:
+                fixed.append(dof)
+            else:
+                k_glob[dof, dof] += k
+    free = np.setdiff1d(np.arange(2 * x.size), fixed)
+    if n_modes > free.size:
+        raise InputError(f"bridge '{name}': {n_modes} modes asked for, the mesh has "
+                         f"{free.size} DOFs; use a shorter element_length")  # fmt: skip
+    lam, vec = eigh(k_glob[np.ix_(free, free)], m_glob[np.ix_(free, free)],
+                    subset_by_index=[0, n_modes - 1])  # fmt: skip
+    if lam[0] <= 1e-9 * max(1.0, abs(lam[-1])):
+        raise InputError(f"bridge '{name}': the supports make a mechanism (a mode of zero "
+                         "frequency)")  # fmt: skip
+    full = np.zeros((2 * x.size, n_modes))
+    full[free] = vec
+    # sign: the first node beyond half the largest deflection deflects downward (+)
+    values = full[0::2]
+    first = np.argmax(np.abs(values) > 0.5 * np.abs(values).max(axis=0), axis=0)
+    full *= np.sign(values[first, np.arange(n_modes)])
+    full.flags.writeable = False
+    return np.sqrt(lam), full
+
+
+def _number(value: Any, where: str, unit: str) -> float:
+    number = as_number(value)
+    if number is None or not (math.isfinite(number) and number > 0):
+        raise InputError(f"{where} must be a number > 0 ({unit}), got {value!r}")
+    return number
+
+
+def _per_span(data: dict[str, Any], key: str, where: str, spans: list[float], unit: str):
+    value = data.get(key)
+    if value is None:
+        raise InputError(f"{where}: field '{key}' is missing (one value in {unit}, one per "
+                         "span, or use 'sections')")  # fmt: skip
+    if isinstance(value, list):
+        if len(value) != len(spans):
+            raise InputError(f"{where}: field '{key}' must give one value or one per span "
+                             f"({len(spans)}), got {len(value)}")  # fmt: skip
+        return [_number(v, f"{where}: field '{key}[{i}]'", unit) for i, v in enumerate(value)]
+    return [_number(value, f"{where}: field '{key}'", unit)] * len(spans)
+
+
+def _sections(data: dict[str, Any], where: str, spans: list[float]) -> tuple[Section, ...]:
+    ends = np.concatenate([[0.0], np.cumsum(spans)])
+    if "sections" not in data:
+        ms = _per_span(data, "mass_per_length", where, spans, "kg/m")
+        eis = _per_span(data, "bending_stiffness", where, spans, "N m2")
+        return tuple(Section(float(a), float(b), m, ei)
+                     for a, b, m, ei in zip(ends[:-1], ends[1:], ms, eis, strict=True))  # fmt: skip
+    if "mass_per_length" in data or "bending_stiffness" in data:
+        raise InputError(f"{where}: give 'sections' or 'mass_per_length' and "
+                         "'bending_stiffness', not both")  # fmt: skip
+    raw = data["sections"]
+    if not isinstance(raw, list) or not raw:
+        raise InputError(f"{where}: field 'sections' must list {{from, to, m, EI}} segments")
+    out = []
+    at = 0.0
+    for i, seg in enumerate(raw):
+        here = f"{where}: field 'sections[{i}]'"
+        if not isinstance(seg, dict) or set(seg) != {"from", "to", "m", "EI"}:
+            raise InputError(f"{here} must be a mapping with from, to (m), m (kg/m), EI (N m2)")
+        x0, x1 = (math.nan if as_number(seg[k]) is None else as_number(seg[k])
+                  for k in ("from", "to"))  # fmt: skip
+        if not (abs(x0 - at) <= 1e-9 * max(1.0, at) and x1 > x0):
+            raise InputError(f"{here}: segments must follow each other from 0 without gaps "
+                             f"or overlaps (expected from = {at:g} and to > from)")  # fmt: skip
+        out.append(Section(at, x1, _number(seg["m"], f"{here}.m", "kg/m"),
+                           _number(seg["EI"], f"{here}.EI", "N m2")))  # fmt: skip
+        at = x1
+    if abs(at - ends[-1]) > 1e-9 * max(1.0, ends[-1]):
+        raise InputError(f"{where}: field 'sections' must end at the deck end {ends[-1]:g} m, "
+                         f"ends at {at:g} m")  # fmt: skip
+    return tuple(out)
+
+
+def _supports(raw: Any, where: str, n_spans: int) -> tuple[Support, ...]:
+    if raw is None:
+        return tuple(Support(FIXED) for _ in range(n_spans + 1))
+    if not isinstance(raw, list):
+        raise InputError(f"{where}: field 'supports' must list one support per span end")
+    if len(raw) != n_spans + 1:
+        raise InputError(f"{where}: field 'supports' must list {n_spans + 1} supports (one per "
+                         f"span end), got {len(raw)}")  # fmt: skip
+    out = []
+    for i, item in enumerate(raw):
+        here = f"{where}: field 'supports[{i}]'"
+        named = {"pinned": Support(FIXED), "clamped": Support(FIXED, FIXED),
+                 "free": Support(0.0)}  # fmt: skip
+        if isinstance(item, str) and item in named:
+            out.append(named[item])
+        elif isinstance(item, dict) and item and set(item) <= {"spring", "rotational_spring"}:
+            kv = _number(item["spring"], f"{here}.spring", "N/m") if "spring" in item else FIXED
+            kr = (_number(item["rotational_spring"], f"{here}.rotational_spring", "N m/rad")
+                  if "rotational_spring" in item else 0.0)  # fmt: skip
+            out.append(Support(kv, kr))
+        else:
+            raise InputError(f"{here} must be one of {', '.join(SUPPORT_TYPES)}, got {item!r}")
+    return tuple(out)

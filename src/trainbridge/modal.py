@@ -1,0 +1,133 @@
+"""Modal bases: what the integrator consumes, whatever the bridge.
+
+A basis holds the circular frequencies omega_n (rad/s), a damping ratio per mode zeta_n and
+mass-normalised mode shapes phi_n(x) along the track, 0 <= x <= length (m), with their
+first and second derivatives (phi' in m^-1 kg^-1/2, phi'' in m^-2 kg^-1/2). Off the deck
+the track is rigid: every shape is zero there.
+
+- `SineBasis`: the exact modes of a uniform simply supported span (eq. 2 of Liu et al.).
+- `HermiteBasis`: piecewise-cubic shapes given by their values and slopes at nodes. Cubic
+  Hermite beam elements are exactly this (nodal displacement and rotation); a cubic spline
+  through imported mode shapes is too (values and spline slopes at the knots). Inside an
+  element phi is cubic, phi' quadratic and phi'' linear; phi'' jumps at the nodes (the
+  moving-contact terms see an element-wise linear curvature, see docs/model.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ModalBasis:
+    """Frequencies, damping and mass-normalised shapes of n modes over a deck of `length` m."""
+
+    omega: np.ndarray  # (n,) rad/s
+    zeta: np.ndarray  # (n,) -
+    length: float  # m, the deck from x = 0 to x = length
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.omega.size)
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """f_n (Hz)."""
+        return self.omega / (2 * np.pi)
+
+    def shapes(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """phi, phi', phi'' at positions x (m), each of shape x.shape + (n,); 0 off deck."""
+        raise NotImplementedError
+
+    def phi(self, x: np.ndarray) -> np.ndarray:
+        """phi_n(x) (kg^-1/2), shape x.shape + (n,)."""
+        return self.shapes(x)[0]
+
+    def truncated(self, n_modes: int) -> ModalBasis:
+        """The first n_modes modes."""
+        raise NotImplementedError
+
+
+def _zero_off_deck(x: np.ndarray, length: float, arrays: tuple[np.ndarray, ...]):
+    """The arrays (x.shape + (n,)) with zeros where x is off the deck [0, length]."""
+    off = (x < 0.0) | (x > length)
+    if not off.any():
+        return arrays
+    return tuple(np.where(off[..., None], 0.0, a) for a in arrays)
+
+
+@dataclass(frozen=True)
+class SineBasis(ModalBasis):
+    """phi_n(x) = A sin(n pi x / L), A = sqrt(2 / (m L)): uniform simply supported span."""
+
+    amplitude: float  # kg^-1/2
+
+    def shapes(self, x):
+        x = np.asarray(x, dtype=float)
+        wave = np.arange(1, self.n_modes + 1) * np.pi / self.length
+        arg = x[..., None] * wave
+        sn, cs = np.sin(arg), np.cos(arg)
+        amp = self.amplitude
+        out = (amp * sn, cs * (amp * wave), sn * (-amp * wave * wave))
+        return _zero_off_deck(x, self.length, out)
+
+    def phi(self, x):
+        x = np.asarray(x, dtype=float)
+        wave = np.arange(1, self.n_modes + 1) * np.pi / self.length
+        return _zero_off_deck(x, self.length, (self.amplitude * np.sin(x[..., None] * wave),))[0]
+
+    def truncated(self, n_modes):
+        return SineBasis(self.omega[:n_modes], self.zeta[:n_modes], self.length, self.amplitude)
+
+
+@dataclass(frozen=True)
+class HermiteBasis(ModalBasis):
+    """Piecewise-cubic shapes from nodal values (n_nodes, n) and slopes (n_nodes, n)."""
+
+    nodes: np.ndarray  # (n_nodes,) m, increasing, nodes[0] = 0, nodes[-1] = length
+    values: np.ndarray  # (n_nodes, n) kg^-1/2
+    slopes: np.ndarray  # (n_nodes, n) kg^-1/2 m^-1
+
+    @cached_property
+    def _cubics(self) -> np.ndarray:
+        """Per element e: phi = c0 + c1 u + c2 u^2 + c3 u^3, u = x - nodes[e]; (n_el, 4, n)."""
+        h = np.diff(self.nodes)[:, None]
+        v0, v1 = self.values[:-1], self.values[1:]
+        t0, t1 = self.slopes[:-1], self.slopes[1:]
+        c2 = (3 * (v1 - v0) / h - 2 * t0 - t1) / h
+        c3 = (2 * (v0 - v1) / h + t0 + t1) / (h * h)
+        return np.ascontiguousarray(np.stack([v0, t0, c2, c3], axis=1))
+
+    def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        flat = x.reshape(-1)
+        e = np.clip(np.searchsorted(self.nodes, flat, side="right") - 1, 0, self.nodes.size - 2)
+        return flat, (flat - self.nodes[e])[:, None], self._cubics[e]
+
+    def shapes(self, x):
+        x = np.asarray(x, dtype=float)
+        _, u, c = self._locate(x)
+        c0, c1, c2, c3 = c[:, 0], c[:, 1], c[:, 2], c[:, 3]
+        phi = c0 + u * (c1 + u * (c2 + u * c3))
+        dphi = c1 + u * (2 * c2 + u * (3 * c3))
+        ddphi = 2 * c2 + u * (6 * c3)
+        shape = (*x.shape, self.n_modes)
+        return _zero_off_deck(x, self.length, tuple(a.reshape(shape) for a in (phi, dphi, ddphi)))
+
+    def phi(self, x):
+        x = np.asarray(x, dtype=float)
+        _, u, c = self._locate(x)
+        phi = c[:, 0] + u * (c[:, 1] + u * (c[:, 2] + u * c[:, 3]))
+        return _zero_off_deck(x, self.length, (phi.reshape(*x.shape, self.n_modes),))[0]
+
+    def truncated(self, n_modes):
+        return HermiteBasis(
+            self.omega[:n_modes],
+            self.zeta[:n_modes],
+            self.length,
+            self.nodes,
+            self.values[:, :n_modes],
+            self.slopes[:, :n_modes],
+        )
