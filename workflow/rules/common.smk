@@ -131,7 +131,12 @@ def sim_args(wildcards):
         args.append("--no-convective")
     if not sim["keep_damping_ratio"]:
         args.append("--fixed-damping")
-    args += ["--train", TRAIN_FILES[point.train], "--bridge", BRIDGE_FILES[point.bridge]]
+    args += [
+        "--train",
+        TRAIN_FILES[point.train],
+        "--bridge",
+        BRIDGE_FILES[point.bridge],
+    ]
     return " ".join(args)
 
 
@@ -256,7 +261,11 @@ def archive_inputs(wildcards):
         ),
         "points": [point_file(REFERENCE_POINT)],
         "inputs": sorted(
-            {config["train"], *TRAIN_TAGS, *(f for b in BRIDGE_TAGS for f in _bridge_files(b))}
+            {
+                config["train"],
+                *TRAIN_TAGS,
+                *(f for b in BRIDGE_TAGS for f in _bridge_files(b)),
+            }
         ),
         "citation": "CITATION.cff",
     }
