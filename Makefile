@@ -6,13 +6,16 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 CORES  ?= 2
 
-.PHONY: all setup test lint bench report archive clean
+.PHONY: all paper setup test lint bench report archive clean
 all: setup
 	$(BIN)/snakemake --cores $(CORES)
 
+paper: setup
+	$(BIN)/snakemake --cores $(CORES) paper
+
 setup: $(VENV)/.installed
 
-$(VENV)/.installed: requirements.lock requirements-nodeps.lock pyproject.toml
+$(VENV)/.installed: requirements.lock requirements-nodeps.lock pyproject.toml src/trainbridge/_ckernel.c
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade "pip==26.3"
 	$(BIN)/python -m pip install --quiet -r requirements.lock

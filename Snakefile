@@ -28,6 +28,7 @@ include: "workflow/rules/archive.smk"
 # on a cluster, only the simulations are submitted; the rest is quick and runs here
 localrules:
     all,
+    paper,
     aggregate_study,
     figure,
     table1,
@@ -41,6 +42,15 @@ rule all:
         expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["pdf", "png"]),
         expand("results/studies/{study}.nc", study=STUDIES),
         expand("results/tables/{study}.csv", study=STUDIES),
+        "results/tables/table1.csv",
+        "results/tables/table1.md",
+        "results/tables/claims.md",
+
+
+# `snakemake --cores 2 paper`: only the reproduction (figures 3-13, Table 1, the claims)
+rule paper:
+    input:
+        expand("results/figures/{fig}.{ext}", fig=PAPER_FIGURES, ext=["pdf", "png"]),
         "results/tables/table1.csv",
         "results/tables/table1.md",
         "results/tables/claims.md",

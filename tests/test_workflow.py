@@ -171,6 +171,43 @@ def test_archive_and_rebuild_without_simulation(done, tmp_path):
     bad = subprocess.run([*rebuild[:2], str(damaged), "--out", str(tmp_path / "y")],
                          capture_output=True, text=True, env=_env(done))  # fmt: skip
     assert bad.returncode != 0 and "gamma.nc" in bad.stderr
+    study.write_bytes(study.read_bytes()[:-1])
+
+
+def test_a_flipped_byte_in_any_archive_member_is_refused(done, tmp_path):
+    """Every member of the archive, one at a time: one byte flipped, the check names it."""
+    sys.path.insert(0, str(done / "workflow/scripts"))
+    from rebuild import verify
+
+    smk(done, "archive")
+    (archive,) = (done / "results/archive").glob("*.tar.gz")
+    with tarfile.open(archive) as tar:
+        tar.extractall(tmp_path, filter="data")
+        top = tmp_path / tar.getnames()[0].split("/")[0]
+    members = [p for p in sorted(top.rglob("*")) if p.is_file()]
+    assert verify(top) == len(members) - 1  # all but SHA256SUMS itself
+    for path in members:
+        data = path.read_bytes()
+        i = len(data) // 2
+        path.write_bytes(data[:i] + bytes([data[i] ^ 0x01]) + data[i + 1 :])
+        with pytest.raises(SystemExit) as err:
+            verify(top)
+        name = str(path.relative_to(top))
+        # the damaged member is named; a damaged SHA256SUMS is refused too (the line it
+        # hits then names a file whose listed checksum or name no longer matches)
+        assert name == "SHA256SUMS" or name in str(err.value), (name, err.value)
+        path.write_bytes(data)
+    assert verify(top) == len(members) - 1
+    # a flipped byte in the compressed archive itself: refused, naming the archive
+    raw = archive.read_bytes()
+    broken = tmp_path / "broken.tar.gz"
+    broken.write_bytes(raw[: len(raw) // 2] + bytes([raw[len(raw) // 2] ^ 0xFF])
+                       + raw[len(raw) // 2 + 1 :])  # fmt: skip
+    proc = subprocess.run([sys.executable, str(done / "workflow/scripts/rebuild.py"),
+                           str(broken), "--out", str(tmp_path / "z")], capture_output=True,
+                          text=True, env=_env(done))  # fmt: skip
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert "broken.tar.gz" in proc.stderr or "damaged" in proc.stderr, proc.stderr
 
 
 def test_report_shows_every_figure_with_caption(done):

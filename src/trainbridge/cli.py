@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from trainbridge.errors import InputError
+from trainbridge.errors import InputError, OutputError, SimulationError
 from trainbridge.loadmodels import MODELS
 
 
@@ -83,9 +83,9 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
 
 def _simulate(args: argparse.Namespace) -> None:
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
-    from trainbridge.io import stack_models, write_netcdf
+    from trainbridge.io import stack_records, write_record
     from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
-    from trainbridge.simulation import run
+    from trainbridge.simulation import run_record
     from trainbridge.train import DEFAULT_TRAIN_FILE, Train
 
     models = args.model.split(",")
@@ -115,14 +115,15 @@ def _simulate(args: argparse.Namespace) -> None:
     ]  # every model checked before any simulation starts
     train = Train.from_file(args.train or DEFAULT_TRAIN_FILE)
     bridge = load_bridge(args.bridge or DEFAULT_BRIDGE_FILE)
-    results = [run(params, train=train, bridge=bridge) for params in all_params]
-    ds = results[0] if len(results) == 1 else stack_models(results)
-    ds.attrs.update(extra)
-    write_netcdf(ds, args.out)
+    results = [run_record(params, train=train, bridge=bridge) for params in all_params]
+    record = results[0] if len(results) == 1 else stack_records(results)
+    record.attrs.update(extra)
+    write_record(record, args.out)  # netCDF4 directly: a job never imports xarray
     for model, one in zip(models, results, strict=True):
         print(
-            f"{model}: v = {float(one.speed) * 3.6:.2f} km/h (alpha = {float(one.alpha):.4f}), "
-            f"DAF_u = {float(one.daf_u):.4f}, a_max = {float(one.a_max):.4f} m/s2"
+            f"{model}: v = {one.value('speed') * 3.6:.2f} km/h (alpha = "
+            f"{one.value('alpha'):.4f}), DAF_u = {one.value('daf_u'):.4f}, "
+            f"a_max = {one.value('a_max'):.4f} m/s2"
         )
     print(f"-> {args.out}")
 
@@ -245,6 +246,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(f"trainbridge: error: {exc}", file=sys.stderr)
         return 2
+    except (SimulationError, OutputError) as exc:
+        print(f"trainbridge: error: {exc}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -19,17 +19,36 @@ onto q (Schur complement): unit blocks are constant and inverted once; only the 
 wheelset on the deck couple, so the condensed system is n x n. The mode shapes at the
 wheelsets come from the bridge's modal basis, evaluated once for the whole passage before
 the loop (`contact_table`): the kernel knows nothing of sines, elements or splines.
+
+The time loop itself exists twice, line for line: compiled from C at install time
+(`_ckernel.c`, called through ctypes; loads in milliseconds) and in numba
+(`_numba_kernel.py`, the reference and the fallback where no C compiler was available).
+Both give the same numbers (tested to 1e-12); TRAINBRIDGE_KERNEL=c|numba picks one.
 """
 
 from __future__ import annotations
 
+import ctypes
+import os
 from dataclasses import dataclass
+from functools import cache
+from importlib.util import find_spec
 
-import numba
 import numpy as np
 
+from trainbridge.errors import InputError, SimulationError
 from trainbridge.loadmodels import CouplingSystem
 from trainbridge.modal import ModalBasis
+
+#: A modal amplitude this many times the static one means the integration has diverged
+#: (physical dynamic amplification stays below ~10).
+GROWTH_LIMIT = 1.0e4
+#: Environment variable that picks the kernel: 'c', 'numba', or 'auto' (the default: C
+#: where it was built at install time, else numba).
+KERNEL_ENV = "TRAINBRIDGE_KERNEL"
+KERNELS = ("auto", "c", "numba")
+_F8 = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
+_I8 = np.ctypeslib.ndpointer(np.int64, flags="C_CONTIGUOUS")
 
 
 @dataclass(frozen=True)
@@ -45,214 +64,6 @@ class NewmarkResult:
     unit_displacement: np.ndarray | None  # (n_t, n_z) m
     modal_displacement_end: np.ndarray  # (n,) q at the last step
     modal_velocity_end: np.ndarray  # (n,) q' at the last step
-
-
-@numba.njit(cache=True)
-def _solve(a, b):
-    """Solve a x = b for small dense a (partial pivoting); a and b are overwritten."""
-    n = b.size
-    for k in range(n):
-        p = k
-        for i in range(k + 1, n):
-            if abs(a[i, k]) > abs(a[p, k]):
-                p = i
-        if p != k:
-            for j in range(n):
-                a[k, j], a[p, j] = a[p, j], a[k, j]
-            b[k], b[p] = b[p], b[k]
-        for i in range(k + 1, n):
-            f = a[i, k] / a[k, k]
-            for j in range(k, n):
-                a[i, j] -= f * a[k, j]
-            b[i] -= f * b[k]
-    x = np.empty(n)
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= a[i, j] * x[j]
-        x[i] = s / a[i, i]
-    return x
-
-
-@numba.njit(cache=True)
-def _newmark_kernel(
-    dt, n_steps, omega, zeta, ptr, pair_wheel, pair_phi, pair_dphi, pair_ddphi,
-    load, mw, kw, cw, unit, lever, um, uc, uinv,
-    beta, gam, vc, record_forces, record_units,
-):  # fmt: skip
-    n = omega.size
-    n_u, n_d = uinv.shape[0], uinv.shape[1]
-    n_w = load.size
-    a0 = 1.0 / (beta * dt * dt)
-    a1 = gam / (beta * dt)
-    a2 = 1.0 / (beta * dt)
-    a3 = 1.0 / (2.0 * beta) - 1.0
-    a4 = gam / beta - 1.0
-    a5 = dt * (gam / (2.0 * beta) - 1.0)
-    c_modal = 2.0 * zeta * omega
-    k_modal = omega * omega
-
-    q = np.zeros(n)
-    qd = np.zeros(n)
-    qdd = np.zeros(n)
-    z = np.zeros((n_u, n_d))
-    zd = np.zeros((n_u, n_d))
-    zdd = np.zeros((n_u, n_d))
-
-    q_out = np.zeros((n_steps + 1, n))
-    qdd_out = np.zeros((n_steps + 1, n))
-    f_out = np.zeros((n_steps + 1 if record_forces else 1, n_w))
-    z_out = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
-    if record_forces:
-        f_out[0, :] = load
-
-    pq = np.empty(n)
-    pc = np.empty(n)
-    pz = np.empty((n_u, n_d))
-    pcz = np.empty((n_u, n_d))
-    s_mat = np.empty((n, n))
-    rb = np.empty(n)
-    rz = np.empty((n_u, n_d))
-    avb = np.zeros((n_u, n_d, n))
-    abv = np.zeros((n_u, n, n_d))
-    active = np.zeros(n_u, dtype=np.bool_)
-    phi = np.empty(n)
-    dphi = np.empty(n)
-    ddphi = np.empty(n)
-
-    for step in range(n_steps):
-        for i in range(n):
-            pq[i] = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
-            pc[i] = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
-        for u in range(n_u):
-            for d in range(n_d):
-                pz[u, d] = a0 * z[u, d] + a2 * zd[u, d] + a3 * zdd[u, d]
-                pcz[u, d] = a1 * z[u, d] + a4 * zd[u, d] + a5 * zdd[u, d]
-            for d in range(n_d):
-                s = 0.0
-                for e in range(n_d):
-                    s += um[u, d, e] * pz[u, e] + uc[u, d, e] * pcz[u, e]
-                rz[u, d] = s
-            if active[u]:
-                avb[u, :, :] = 0.0
-                abv[u, :, :] = 0.0
-                active[u] = False
-        for i in range(n):
-            for j in range(n):
-                s_mat[i, j] = 0.0
-            s_mat[i, i] = k_modal[i] + a0 + a1 * c_modal[i]
-            rb[i] = pq[i] + c_modal[i] * pc[i]
-
-        for p in range(ptr[step], ptr[step + 1]):  # the wheelsets on the deck at t + dt
-            w = pair_wheel[p]
-            for i in range(n):
-                phi[i] = pair_phi[p, i]
-                dphi[i] = pair_dphi[p, i]
-                ddphi[i] = pair_ddphi[p, i]
-            phi_pq = 0.0
-            phi_pc = 0.0
-            dphi_pc = 0.0
-            for i in range(n):
-                phi_pq += phi[i] * pq[i]
-                phi_pc += phi[i] * pc[i]
-                dphi_pc += dphi[i] * pc[i]
-            m, k, c = mw[w], kw[w], cw[w]
-            for i in range(n):
-                rb[i] += load[w] * phi[i]
-                rb[i] += m * phi[i] * (phi_pq + 2.0 * vc * dphi_pc) + c * phi[i] * phi_pc
-                for j in range(n):
-                    s_mat[i, j] += phi[i] * (
-                        (a0 * m + a1 * c + k) * phi[j]
-                        + (2.0 * a1 * vc * m + vc * c) * dphi[j]
-                        + vc * vc * m * ddphi[j]
-                    )
-            u = unit[w]
-            if u < 0:
-                continue
-            active[u] = True
-            l_pcz = 0.0
-            for d in range(n_d):
-                l_pcz += lever[w, d] * pcz[u, d]
-            kc = k + a1 * c
-            for i in range(n):
-                rb[i] -= c * phi[i] * l_pcz
-            for d in range(n_d):
-                ld = lever[w, d]
-                if ld == 0.0:
-                    continue
-                rz[u, d] -= c * ld * phi_pc
-                for i in range(n):
-                    avb[u, d, i] -= ld * (kc * phi[i] + vc * c * dphi[i])
-                    abv[u, i, d] -= kc * phi[i] * ld
-
-        # condense the active units onto q: S -= A_bz A_zz^-1 A_zb, r -= A_bz A_zz^-1 r_z
-        for u in range(n_u):
-            if not active[u]:
-                continue
-            for d in range(n_d):
-                y = 0.0
-                for e in range(n_d):
-                    y += uinv[u, d, e] * rz[u, e]
-                for i in range(n):
-                    rb[i] -= abv[u, i, d] * y
-                for j in range(n):
-                    yj = 0.0
-                    for e in range(n_d):
-                        yj += uinv[u, d, e] * avb[u, e, j]
-                    for i in range(n):
-                        s_mat[i, j] -= abv[u, i, d] * yj
-        q1 = _solve(s_mat, rb)
-
-        for i in range(n):
-            acc = a0 * (q1[i] - q[i]) - a2 * qd[i] - a3 * qdd[i]
-            qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc)
-            qdd[i] = acc
-            q[i] = q1[i]
-        for u in range(n_u):
-            for d in range(n_d):
-                r = rz[u, d]
-                if active[u]:
-                    for i in range(n):
-                        r -= avb[u, d, i] * q[i]
-                rz[u, d] = r
-            for d in range(n_d):
-                z1 = 0.0
-                for e in range(n_d):
-                    z1 += uinv[u, d, e] * rz[u, e]
-                acc = a0 * (z1 - z[u, d]) - a2 * zd[u, d] - a3 * zdd[u, d]
-                zd[u, d] += dt * ((1.0 - gam) * zdd[u, d] + gam * acc)
-                zdd[u, d] = acc
-                z[u, d] = z1
-
-        for i in range(n):
-            q_out[step + 1, i] = q[i]
-            qdd_out[step + 1, i] = qdd[i]
-        if record_units:
-            for u in range(n_u):
-                for d in range(n_d):
-                    z_out[step + 1, u * n_d + d] = z[u, d]
-        if record_forces:
-            # F_w = F_G - M_w V'' + k_w (l . z - V) + c_w (l . z' - V'); V = 0 off the deck
-            for w in range(n_w):
-                f = load[w]
-                u = unit[w]
-                if u >= 0:
-                    for d in range(n_d):
-                        f += kw[w] * lever[w, d] * z[u, d] + cw[w] * lever[w, d] * zd[u, d]
-                f_out[step + 1, w] = f
-            for p in range(ptr[step], ptr[step + 1]):
-                w = pair_wheel[p]
-                vw = 0.0
-                vwd = 0.0
-                vwdd = 0.0
-                for i in range(n):
-                    ph = pair_phi[p, i]
-                    dph = pair_dphi[p, i]
-                    vw += ph * q[i]
-                    vwd += ph * qd[i] + vc * dph * q[i]
-                    vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] + vc * vc * pair_ddphi[p, i] * q[i]
-                f_out[step + 1, w] -= mw[w] * vwdd + kw[w] * vw + cw[w] * vwd
-    return q_out, qdd_out, f_out, z_out, q, qd
 
 
 @dataclass(frozen=True)
@@ -284,6 +95,71 @@ def contact_table(
                                                         for a in (phi, dphi, ddphi)))  # fmt: skip
 
 
+def _check_bounded(q, table, system, basis, dt, label) -> None:
+    """SimulationError at the first step where q is non-finite or unbounded."""
+    finite = np.isfinite(q).all(axis=1)
+    peak_phi = float(np.abs(table.phi).max()) if table.phi.size else 0.0
+    static = float(np.abs(system.axle_load).sum()) * peak_phi / float(np.min(basis.omega) ** 2)
+    bound = GROWTH_LIMIT * max(static, 1e-300)
+    bad = ~finite | (np.abs(np.where(finite[:, None], q, 0.0)).max(axis=1) > bound)
+    if bad.any():
+        step = int(np.argmax(bad))
+        what = "non-finite" if not finite[step] else f"unbounded (over {GROWTH_LIMIT:g} x static)"
+        raise SimulationError(f"{label}: the bridge response became {what} at step {step} "
+                              f"(t = {step * dt:.6g} s, dt = {dt:g} s); nothing was "
+                              "written")  # fmt: skip
+
+
+@cache
+def _c_library():
+    """The compiled kernel (ctypes), or None where it was not built."""
+    spec = find_spec("trainbridge._ckernel")
+    if spec is None or spec.origin is None:
+        return None
+    lib = ctypes.CDLL(spec.origin)
+    fn = lib.newmark_kernel
+    i8, f8 = ctypes.c_int64, ctypes.c_double
+    fn.argtypes = [f8, i8, i8, _F8, _F8, _I8, _I8, _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8,
+                   _I8, _F8, i8, i8, _F8, _F8, _F8, f8, f8, f8, ctypes.c_int, ctypes.c_int,
+                   _F8, _F8, _F8, _F8, _F8, _F8]  # fmt: skip
+    fn.restype = ctypes.c_int
+    return fn
+
+
+def kernel_name() -> str:
+    """'c' or 'numba': the kernel that runs, by TRAINBRIDGE_KERNEL (default 'auto')."""
+    choice = os.environ.get(KERNEL_ENV, "auto")
+    if choice not in KERNELS:
+        raise InputError(f"{KERNEL_ENV} must be one of {', '.join(KERNELS)}, got '{choice}'")
+    if choice == "numba":
+        return "numba"
+    if _c_library() is None:
+        if choice == "c":
+            raise InputError(f"{KERNEL_ENV}=c, but the compiled kernel was not built (install "
+                             "with a C compiler and the Python headers)")  # fmt: skip
+        return "numba"
+    return "c"
+
+
+def _run_c(dt, n_steps, omega, zeta, ptr, wheel, phi, dphi, ddphi, load, mw, kw, cw, unit,
+           lever, um, uc, uinv, beta, gam, vc, record_forces, record_units):  # fmt: skip
+    n, n_w = omega.size, load.size
+    n_u, n_d = uinv.shape[0], uinv.shape[1]
+    q = np.zeros((n_steps + 1, n))
+    qdd = np.zeros((n_steps + 1, n))
+    f = np.zeros((n_steps + 1 if record_forces else 1, n_w))
+    z = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
+    q_end, qd_end = np.zeros(n), np.zeros(n)
+    status = _c_library()(
+        dt, n_steps, n, omega, zeta, ptr, wheel, phi, dphi, ddphi, n_w, load, mw, kw, cw,
+        unit, lever.reshape(-1), n_u, n_d, um.reshape(-1), uc.reshape(-1), uinv.reshape(-1),
+        beta, gam, vc, int(record_forces), int(record_units), q, qdd, f, z, q_end, qd_end,
+    )  # fmt: skip
+    if status:
+        q[:] = np.nan  # a singular effective matrix: reported by _check_bounded
+    return q, qdd, f, z, q_end, qd_end
+
+
 def newmark(
     system: CouplingSystem,
     *,
@@ -297,19 +173,26 @@ def newmark(
     gamma: float = 0.5,
     record_forces: bool = False,
     record_units: bool = False,
+    label: str = "simulation",
 ) -> NewmarkResult:
     """Integrate one passage from t = 0 (first axle at x = 0) over n_steps steps of dt (s).
 
     basis: the bridge's modes (frequencies, damping per mode, shapes along the deck);
     phi_out: (n_out, n) mode values at the output points; speed in m/s. Bridge and vehicles
-    start at rest in static equilibrium.
+    start at rest in static equilibrium. A state that becomes non-finite or grows past
+    GROWTH_LIMIT times the static response raises SimulationError naming `label` (the load
+    model), the step and the time.
     """
     eff = system.unit_stiffness + (gamma / (beta * dt)) * system.unit_damping
     eff = eff + system.unit_mass / (beta * dt * dt)
     uinv = np.linalg.inv(eff) if eff.shape[0] else np.zeros_like(eff)
     table = contact_table(basis, system.axle_offset.astype(float), float(speed), float(dt),
                           int(n_steps))  # fmt: skip
-    q, qdd, f, z, q_end, qd_end = _newmark_kernel(
+    if kernel_name() == "c":
+        run = _run_c
+    else:
+        from trainbridge._numba_kernel import _newmark_kernel as run
+    q, qdd, f, z, q_end, qd_end = run(
         float(dt), int(n_steps), np.ascontiguousarray(basis.omega, dtype=float),
         np.ascontiguousarray(basis.zeta, dtype=float),
         table.ptr, table.wheel, table.phi, table.dphi, table.ddphi,
@@ -323,6 +206,7 @@ def newmark(
         float(beta), float(gamma), float(speed) if convective else 0.0,
         bool(record_forces), bool(record_units),
     )  # fmt: skip
+    _check_bounded(q, table, system, basis, dt, label)
     time = np.arange(n_steps + 1) * dt
     phi_out = np.atleast_2d(phi_out)
     return NewmarkResult(

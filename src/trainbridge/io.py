@@ -1,19 +1,29 @@
-"""NetCDF I/O: the Dataset schema of one simulation, written atomically."""
+"""NetCDF I/O: the schema of one simulation (a `Record`), written atomically.
+
+A simulation's result is first a `Record`: plain numpy variables with their dimensions and
+CF attributes. `to_dataset` turns it into an xarray.Dataset (the Python API and every
+reader); `write_record` writes it with netCDF4 directly, exactly as xarray would write the
+Dataset (same variables, attributes, fill values, compression), so that a workflow job does
+not pay for importing xarray and pandas (~0.3 s). tests/test_io.py compares the two files.
+"""
 
 from __future__ import annotations
 
 import os
 import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from trainbridge import postprocess
+from trainbridge.errors import DamagedResultError, OutputError
 from trainbridge.version import __version__
 
 if TYPE_CHECKING:
+    import xarray as xr
+
     from trainbridge.integrator import NewmarkResult
     from trainbridge.loadmodels import CouplingSystem
     from trainbridge.simulation import Case, SimulationParameters
@@ -21,12 +31,42 @@ if TYPE_CHECKING:
 #: Compression of time histories; shuffle + zlib keeps a passage to a few hundred kB.
 ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
 
-
-def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
-    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name, **extra})
+Variable = tuple[tuple[str, ...], np.ndarray, dict[str, Any]]
 
 
-def to_dataset(
+@dataclass
+class Record:
+    """A Dataset without xarray: name -> (dims, values, attrs) for data and coordinates."""
+
+    data: dict[str, Variable]
+    coords: dict[str, Variable]
+    attrs: dict[str, Any] = field(default_factory=dict)
+
+    def value(self, name: str) -> float:
+        """A scalar data variable as a float."""
+        return float(self.data[name][1])
+
+
+def _var(dims, data, units: str, long_name: str, **extra) -> Variable:
+    dims = (dims,) if isinstance(dims, str) else tuple(dims)
+    return dims, np.asarray(data), {"units": units, "long_name": long_name, **extra}
+
+
+def to_dataset(record: Record) -> xr.Dataset:
+    """The Record as an xarray.Dataset (CF-style units and long_name on every variable)."""
+    import xarray as xr
+
+    def var(v: Variable) -> xr.Variable:
+        return xr.Variable(v[0], v[1], attrs=dict(v[2]))
+
+    return xr.Dataset(
+        {k: var(v) for k, v in record.data.items()},
+        coords={k: var(v) for k, v in record.coords.items()},
+        attrs=dict(record.attrs),
+    )
+
+
+def point_record(
     *,
     params: SimulationParameters,
     case: Case,
@@ -36,7 +76,7 @@ def to_dataset(
     u_static: float,
     a_deck_max: float,
 ) -> xr.Dataset:
-    """The simulation's Dataset (CF-style units and long_name on every variable).
+    """The simulation's Record (CF-style units and long_name on every variable).
 
     `u_mid`, `a_mid`, `a_mid_filtered`, `daf_u` and `a_max` are at the first output point
     (mid-span of span 1 by default); with more than one output point, `u_point`, `a_point`
@@ -107,7 +147,7 @@ def to_dataset(
             "vehicle displacement from static equilibrium", **down,
         )  # fmt: skip
     if result.unit_displacement is not None:
-        coords["vehicle_dof"] = ("vehicle_dof", list(system.dof_names))
+        coords["vehicle_dof"] = (("vehicle_dof",), np.array(system.dof_names), {})
     bridge_attrs = {
         "bridge_model": type(b).__name__,
         "bridge_length": b.length,
@@ -136,7 +176,7 @@ def to_dataset(
         **params.attrs(),
         "references": "Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib. 325, 240-251",
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return Record(data, coords, attrs)
 
 
 #: Variables that differ between load models at one parameter point.
@@ -144,13 +184,41 @@ MODEL_VARIABLES = ("u_mid", "a_mid", "a_mid_filtered", "daf_u", "a_max", "a_deck
                    "u_point", "a_point", "a_point_filtered", "contact_force")  # fmt: skip
 
 
-def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
-    """Several load models at one parameter point in one Dataset with a `model` dimension.
+def stack_records(records: list[Record]) -> Record:
+    """Several load models at one parameter point in one Record with a `model` dimension.
 
-    Variables that depend on the model (MODEL_VARIABLES) gain the dimension; the axle
-    geometry, u_static, speed and the ratios are shared. Attributes that differ between the
-    models (model, title, param_model) are dropped; `model` becomes a coordinate.
+    Variables that depend on the model (MODEL_VARIABLES) gain the dimension, first; the axle
+    geometry, u_static, speed and the ratios are shared (and must be equal). Attributes that
+    differ between the models (model, title, param_model) are dropped; `model` becomes a
+    coordinate. The same as xarray.concat(..., combine_attrs="drop_conflicts").
     """
+    models = [r.attrs["model"] for r in records]
+    if len(set(models)) != len(models):
+        raise ValueError(f"models repeat: {models}")
+    if any("vehicle_displacement" in r.data for r in records):
+        raise ValueError("vehicle DOFs differ between models: write one model per file")
+    first = records[0]
+    data = {}
+    for name, (dims, values, attrs) in first.data.items():
+        if name in MODEL_VARIABLES:
+            data[name] = (("model", *dims), np.stack([r.data[name][1] for r in records]), attrs)
+        else:
+            if not all(np.array_equal(r.data[name][1], values) for r in records[1:]):
+                raise ValueError(f"'{name}' differs between the models")
+            data[name] = (dims, values, attrs)
+    coords = dict(first.coords)
+    coords["model"] = (("model",), np.array(models), {"long_name": "load model"})
+    attrs = {k: v for k, v in first.attrs.items()
+             if all(k in r.attrs and _same(r.attrs[k], v) for r in records[1:])}  # fmt: skip
+    attrs["models"] = ",".join(models)
+    attrs["title"] = f"{', '.join(models)} at one parameter point"
+    return Record(data, coords, attrs)
+
+
+def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
+    """stack_records for Datasets (see there)."""
+    import xarray as xr
+
     models = [ds.attrs["model"] for ds in datasets]
     if len(set(models)) != len(models):
         raise ValueError(f"models repeat: {models}")
@@ -170,29 +238,102 @@ def stack_models(datasets: list[xr.Dataset]) -> xr.Dataset:
     return out
 
 
+def _same(a: Any, b: Any) -> bool:
+    return bool(np.array_equal(a, b)) if isinstance(a, np.ndarray | list) else a == b
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write `ds` to `path` atomically: a temporary file in the same folder, then rename.
+def _atomic(path: str | Path, write) -> Path:
+    """Call write(tmp) for a temporary file in the same folder, then rename it to `path`.
 
     A crash leaves either the old file or none, never a half-written one.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a killed writer
-        stale.unlink(missing_ok=True)
-    encoding = {name: dict(ENCODING) for name, var in ds.data_vars.items() if var.ndim > 0}
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a killed writer
+            stale.unlink(missing_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        raise OutputError(f"cannot write '{path}': {exc.strerror or exc} (is the folder "
+                          "read-only?)") from None  # fmt: skip
     os.close(fd)
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; the result is an ordinary file
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        write(tmp)
         os.replace(tmp, path)
+    except (OSError, RuntimeError) as exc:  # netCDF4 reports a full disk as RuntimeError
+        Path(tmp).unlink(missing_ok=True)
+        raise OutputError(f"cannot write '{path}': {exc} (disk full or a file-size limit?); "
+                          "no partial file was left") from None  # fmt: skip
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write `ds` to `path` atomically (a temporary file in the same folder, then rename);
+    every data variable with dimensions is compressed (ENCODING)."""
+    encoding = {name: dict(ENCODING) for name, var in ds.data_vars.items() if var.ndim > 0}
+    return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding))
+
+
+def write_record(record: Record, path: str | Path) -> Path:
+    """Write a Record atomically with netCDF4, as write_netcdf(to_dataset(record)) would."""
+    return _atomic(path, lambda tmp: _write_nc4(record, tmp))
+
+
+def _write_nc4(record: Record, path: str) -> None:
+    """In xarray's order: global attributes, dimensions, every variable, then the data."""
+    import netCDF4
+
+    variables = {**record.data, **record.coords}  # xarray's order: data, then coordinates
+    with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
+        nc.setncatts(record.attrs)
+        for dims, values, _ in variables.values():
+            for dim, size in zip(dims, np.shape(values), strict=True):
+                if dim not in nc.dimensions:
+                    nc.createDimension(dim, size)
+        created = []
+        for name, (dims, values, attrs) in variables.items():
+            values = np.asarray(values)
+            if values.dtype.kind == "U":  # strings: variable-length, as xarray writes them
+                var = nc.createVariable(name, str, dims)
+                values = values.astype(object)
+            else:
+                compress = name in record.data and values.ndim > 0
+                var = nc.createVariable(
+                    name, values.dtype, dims, zlib=compress, complevel=4, shuffle=True,
+                    fill_value=np.nan if values.dtype.kind == "f" else None,
+                )  # fmt: skip
+            var.setncatts(attrs)
+            created.append((var, values))
+        for var, values in created:
+            var.set_auto_maskandscale(False)
+            var[...] = values
+
+
+def open_result(path: str | Path, required: tuple[str, ...] = ()) -> xr.Dataset:
+    """Open a results file (point, study) fully into memory, or raise DamagedResultError
+    naming it and how to recover: a truncated or corrupted file is found here, before any
+    aggregate or figure is made from it."""
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(path) as ds:
+            missing = [v for v in required if v not in ds.variables]
+            if missing:
+                raise ValueError(f"variables {', '.join(missing)} are missing")
+            return ds.load()
+    except (OSError, ValueError, RuntimeError, KeyError, IndexError) as exc:
+        raise DamagedResultError(
+            f"results file '{path}' is damaged or incomplete ({str(exc).splitlines()[0]}); "
+            "delete it and run snakemake again: only that file, and what is made from it, "
+            "will be remade"
+        ) from None

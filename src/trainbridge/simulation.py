@@ -5,19 +5,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from trainbridge import postprocess
 from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
 from trainbridge.errors import InputError
 from trainbridge.integrator import NewmarkResult, newmark
-from trainbridge.io import to_dataset
+from trainbridge.io import Record, point_record, to_dataset
 from trainbridge.loadmodels import CouplingSystem, assemble
 from trainbridge.modal import ModalBasis
 from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
 from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = [
     "DEFAULT_DT",
@@ -104,8 +107,17 @@ def run(
     bridge: BridgeBase | str | Path | None = None,
 ) -> xr.Dataset:
     """simulate() for a ready SimulationParameters."""
+    return to_dataset(run_record(params, train, bridge))
+
+
+def run_record(
+    params: SimulationParameters,
+    train: Train | str | Path | None = None,
+    bridge: BridgeBase | str | Path | None = None,
+) -> Record:
+    """run(), returning the plain Record (no xarray: what a workflow job writes)."""
     case = resolve(params, train, bridge)
-    return passage(params, case, assemble(params.model, case.train))
+    return passage_record(params, case, assemble(params.model, case.train))
 
 
 def integrate(
@@ -134,6 +146,7 @@ def integrate(
         convective=params.convective,
         record_forces=params.contact_forces,
         record_units=params.vehicle_dofs,
+        label=f"model {params.model}",
     )
 
 
@@ -141,6 +154,13 @@ def passage(params: SimulationParameters, case: Case, system: CouplingSystem) ->
     """Integrate one passage of `system` over `case.bridge` and post-process it.
 
     The lower-level entry for custom coupling systems (e.g. a single sprung mass).
+    """
+    return to_dataset(passage_record(params, case, system))
+
+
+def passage_record(params: SimulationParameters, case: Case, system: CouplingSystem) -> Record:
+    """passage(), returning the plain Record.
+
     Accelerations are low-pass filtered mode by mode (the filter is linear), with each
     mode's exact free vibration after the record appended, then combined at the output
     points and on the deck grid.
@@ -160,7 +180,7 @@ def passage(params: SimulationParameters, case: Case, system: CouplingSystem) ->
     a_filt = acc_f @ basis.phi(outputs).T
     u_sta = postprocess.static_deflection(basis, system.axle_offset, system.axle_load,
                                           float(outputs[0]))  # fmt: skip
-    return to_dataset(
+    return point_record(
         params=params,
         case=case,
         system=system,

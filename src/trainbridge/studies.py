@@ -12,6 +12,7 @@ Light on purpose (no numpy): the workflow imports it while it parses.
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -49,6 +50,8 @@ def expand_values(spec: list[Any], where: str) -> list[float]:
             values.update(round(start + i * step, DECIMALS) for i in range(n + 1))
         else:
             values.add(round(float(item), DECIMALS))
+    if any(not math.isfinite(v) for v in values):
+        raise InputError(f"{where}: values must be finite numbers, got {sorted(values)}")
     if not values:
         raise InputError(f"{where}: no values")
     return sorted(values)

@@ -1,10 +1,9 @@
-"""Package version, from the installed metadata (pyproject.toml)."""
+"""Package version: the one place it is written (pyproject.toml reads it from here).
+
+A plain constant, not importlib.metadata: reading the installed metadata costs ~50 ms at
+every import, and every workflow job imports the package.
+"""
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("trainbridge")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.0.0+unknown"
+__version__ = "0.1.0"

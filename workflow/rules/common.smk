@@ -2,6 +2,7 @@
 
 import hashlib
 import sys
+from functools import lru_cache
 from importlib.util import find_spec
 from pathlib import Path
 
@@ -43,11 +44,13 @@ def _check_files(cfg):
     )
 
 
+@lru_cache(maxsize=None)
 def _bridge_files(path):
-    """A bridge file and, for imported modes, the data file it names."""
-    import yaml
+    """A bridge file and, for imported modes, the data file it names (read once: this is
+    an input function of every point job)."""
+    from trainbridge._fields import load_yaml
 
-    data = yaml.safe_load(Path(path).read_text())
+    data = load_yaml(path, "bridge")
     if data.get("model") == "modes":
         return [path, str(Path(path).parent / data["file"])]
     return [path]
@@ -61,7 +64,9 @@ def _code_version():
     """
     root = Path(find_spec("trainbridge").origin).parent
     digest = hashlib.sha256()
-    for path in sorted([*root.glob("*.py"), *root.glob("data/*.yaml")]):
+    for path in sorted(
+        [*root.glob("*.py"), *root.glob("*.c"), *root.glob("data/*.yaml")]
+    ):
         if path.name == "studies.py":  # names points; does not change their numbers
             continue
         digest.update(path.name.encode())
@@ -210,6 +215,10 @@ FIGURES = {
 }  # fmt: skip
 FIGURES = {k: v for k, v in FIGURES.items() if all(s in STUDIES for s in v["studies"])}
 FIGURES["fig05_acc_time_spectrum"]["point"] = REFERENCE_POINT.name
+
+# the paper's own figures 3-13 (not the supplementary S1, S2) and the studies its claims use
+PAPER_FIGURES = [f for f in FIGURES if f[3:5].isdigit()]
+CLAIM_STUDIES = [s for s in ("speed", "kappa", "gamma", "damping") if s in STUDIES]
 
 _validate_points()
 ARCHIVE = f"results/archive/{config['name']}-{TB_VERSION}.tar.gz"

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from trainbridge.io import write_netcdf
+from trainbridge.io import open_result, write_netcdf
 
 SCALARS = {
     "daf_u": ("1", "dynamic amplification factor of mid-span displacement"),
@@ -24,6 +24,8 @@ SHARED = {
     "gamma_value": ("gamma", "1", "mass ratio M_v/M_b of the simulated train"),
     "f_b": ("f_b", "Hz", "fundamental bridge frequency"),
 }
+#: What every point file must hold for its study.
+REQUIRED = (*SCALARS, *(source for source, _, _ in SHARED.values()))
 UNITS = {
     "alpha": ("1", "speed parameter v/(f_b d)"),
     "speed_kmh": ("km h-1", "train speed"),
@@ -44,7 +46,7 @@ def aggregate(grid: dict) -> xr.Dataset:
     versions = set()
     for point in grid["points"]:
         idx = tuple(coords[d].index(float(v)) for d, v in zip(dims, point["values"], strict=True))
-        with xr.open_dataset(point["file"]) as ds:
+        with open_result(point["file"], REQUIRED) as ds:
             versions.add((ds.attrs.get("code_version", "?"), ds.attrs["trainbridge_version"]))
             for i, model in enumerate(models):
                 one = ds.sel(model=model) if "model" in ds.dims else ds

@@ -16,6 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import xarray as xr
 
+from trainbridge.io import open_result
+
 # the paper's line conventions, distinguishable in print
 STYLE = {
     "moving": dict(color="black", linestyle="-", label="moving load"),
@@ -68,7 +70,7 @@ def _sweep(ax, ds: xr.Dataset, var: str, dim: str, scale: float = 1.0) -> None:
 def _one_sweep(dim: str, var: str, scale: float = 1.0) -> Callable:
     def draw(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
         (path,) = inputs.values()
-        with xr.open_dataset(path) as ds:
+        with open_result(path) as ds:
             fig, (ax,) = _new()
             _sweep(ax, ds, var, dim, scale)
             _finish(fig, out, caption)
@@ -79,7 +81,7 @@ def _one_sweep(dim: str, var: str, scale: float = 1.0) -> Callable:
 
 def draw_stiffness(var: str) -> Callable:
     def draw(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
-        with xr.open_dataset(inputs["stiffness"]) as ds:
+        with open_result(inputs["stiffness"]) as ds:
             fig, (ax,) = _new()
             # thick lines first, so the thin ones stay visible on top of them
             order = sorted(ds.ei_factor.values, key=lambda e: -EI_STYLE.get(float(e), {}).get(
@@ -102,7 +104,7 @@ def draw_fig05(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
     """Figure 5: filtered mid-span acceleration and its spectrum at alpha = 1."""
     from trainbridge.postprocess import spectrum
 
-    with xr.open_dataset(inputs["point"]) as ds:
+    with open_result(inputs["point"]) as ds:
         fig, (ax_t, ax_f) = _new(2, width=5.0)
         dt = float(ds.attrs["dt"])
         styles = {"moving": dict(color="0.55", linestyle="--", label="moving load"),
@@ -126,7 +128,7 @@ def draw_fig05(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
 
 def draw_pivot(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
     """Figure S1: sensitivity of DAF_u and a_max to the passenger-car pivot distance."""
-    with xr.open_dataset(inputs["speed"]) as ref, xr.open_dataset(inputs["pivot"]) as alt:
+    with open_result(inputs["speed"]) as ref, open_result(inputs["pivot"]) as alt:
         fig, axes = _new(2, width=5.0)
         for ax, var in zip(axes, ("daf_u", "a_max"), strict=True):
             for ds, color, tag in ((ref, "black", "19.0 m"), (alt, "0.55", "14.45 m")):
@@ -140,7 +142,7 @@ def draw_pivot(inputs: dict[str, str], out: dict[str, str], caption: str) -> Non
 
 def draw_two_span(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
     """Figure S2: the 2 x 20 m continuous deck, DAF_u and mid-span / deck-maximum a_max."""
-    with xr.open_dataset(inputs["two_span"]) as ds:
+    with open_result(inputs["two_span"]) as ds:
         fig, (ax_u, ax_a) = _new(2, width=5.0)
         for model, ls in (("moving", "-"), ("c", "--")):
             if model not in ds.model:

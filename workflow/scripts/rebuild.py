@@ -12,6 +12,7 @@ import hashlib
 import json
 import sys
 import tarfile
+import zlib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -21,14 +22,27 @@ import tables
 
 
 def verify(root: Path) -> int:
-    """Check SHA256SUMS; return the number of files verified."""
-    lines = (root / "SHA256SUMS").read_text().splitlines()
+    """Check every member against SHA256SUMS; return the number of files verified.
+
+    A changed, missing or unlisted file, or a damaged SHA256SUMS, stops with an error
+    naming the file.
+    """
+    sums = root / "SHA256SUMS"
+    if not sums.is_file():
+        raise SystemExit("rebuild: SHA256SUMS is missing: the archive is damaged")
+    lines = sums.read_text(errors="replace").splitlines()
+    listed = set()
     for line in lines:
-        digest, name = line.split("  ", 1)
-        data = (root / name).read_bytes()
-        if hashlib.sha256(data).hexdigest() != digest:
+        digest, sep, name = line.partition("  ")
+        if not sep or len(digest) != 64 or not name:
+            raise SystemExit(f"rebuild: SHA256SUMS is damaged (line '{line[:80]}')")
+        path = root / name
+        if not path.is_file():
+            raise SystemExit(f"rebuild: {name} is listed in SHA256SUMS but missing: the "
+                             "archive is damaged")  # fmt: skip
+        if hashlib.sha256(path.read_bytes()).hexdigest() != digest:
             raise SystemExit(f"rebuild: checksum mismatch for {name}: the archive is damaged")
-    listed = {line.split("  ", 1)[1] for line in lines}
+        listed.add(name)
     present = {str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()}
     extra = present - listed - {"SHA256SUMS"}
     if extra:
@@ -37,9 +51,14 @@ def verify(root: Path) -> int:
 
 
 def rebuild(archive: str, out: str) -> Path:
-    with tarfile.open(archive) as tar:
-        tar.extractall(out, filter="data")
-        top = {Path(m.name).parts[0] for m in tar.getmembers()}
+    try:
+        with tarfile.open(archive) as tar:
+            tar.extractall(out, filter="data")
+            top = {Path(m.name).parts[0] for m in tar.getmembers()}
+    except (OSError, EOFError, tarfile.TarError, zlib.error) as exc:
+        raise SystemExit(
+            f"rebuild: archive '{archive}' is damaged and cannot be read: {exc}"
+        ) from None
     (root,) = (Path(out) / t for t in top)
     n = verify(root)
     meta = json.loads((root / "metadata.json").read_text())

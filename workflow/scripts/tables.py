@@ -12,6 +12,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from trainbridge.io import open_result
+
 PAPER = "Liu, Reynders, De Roeck, Lombaert (2009)"
 
 
@@ -88,7 +90,7 @@ def claims(studies: dict[str, str]) -> str:
 
     A claim whose study is not in the configuration is listed as not confronted.
     """
-    ds = {k: xr.load_dataset(v) for k, v in studies.items()}
+    ds = {k: open_result(v) for k, v in studies.items()}
     out = [
         f"# Claims of {PAPER}, confronted with this pipeline",
         "",
@@ -121,8 +123,8 @@ def claims(studies: dict[str, str]) -> str:
 
 
 def _claim_peak(s: xr.Dataset):
-    peaks = {m: float(s.alpha[int(s.daf_u.sel(model=m).argmax())]) for m in s.model.values}
-    peaks_a = {m: float(s.alpha[int(s.a_max.sel(model=m).argmax())]) for m in s.model.values}
+    peaks = {m: float(s.alpha[int(s.daf_u.sel(model=m).argmax("alpha"))]) for m in s.model.values}
+    peaks_a = {m: float(s.alpha[int(s.a_max.sel(model=m).argmax("alpha"))]) for m in s.model.values}
     off = max(abs(v - 1) for v in [*peaks.values(), *peaks_a.values()])
     grid = float(np.min(np.diff(s.alpha.values))) if s.sizes["alpha"] > 1 else 0.0
     return (

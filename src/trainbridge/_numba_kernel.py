@@ -1,0 +1,217 @@
+"""The Newmark time loop in numba: the reference implementation, and the fallback where
+the compiled C kernel (`_ckernel.c`, a line-by-line port) could not be built.
+
+Imported only when it is used (numba and its cached kernel take ~0.4 s to load); see
+`trainbridge.integrator.kernel_name`. Arguments as in `integrator.newmark`.
+"""
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True)
+def _solve(a, b):
+    """Solve a x = b for small dense a (partial pivoting); a and b are overwritten."""
+    n = b.size
+    for k in range(n):
+        p = k
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > abs(a[p, k]):
+                p = i
+        if p != k:
+            for j in range(n):
+                a[k, j], a[p, j] = a[p, j], a[k, j]
+            b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, n):
+            f = a[i, k] / a[k, k]
+            for j in range(k, n):
+                a[i, j] -= f * a[k, j]
+            b[i] -= f * b[k]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= a[i, j] * x[j]
+        x[i] = s / a[i, i]
+    return x
+
+
+@numba.njit(cache=True)
+def _newmark_kernel(
+    dt, n_steps, omega, zeta, ptr, pair_wheel, pair_phi, pair_dphi, pair_ddphi,
+    load, mw, kw, cw, unit, lever, um, uc, uinv,
+    beta, gam, vc, record_forces, record_units,
+):  # fmt: skip
+    n = omega.size
+    n_u, n_d = uinv.shape[0], uinv.shape[1]
+    n_w = load.size
+    a0 = 1.0 / (beta * dt * dt)
+    a1 = gam / (beta * dt)
+    a2 = 1.0 / (beta * dt)
+    a3 = 1.0 / (2.0 * beta) - 1.0
+    a4 = gam / beta - 1.0
+    a5 = dt * (gam / (2.0 * beta) - 1.0)
+    c_modal = 2.0 * zeta * omega
+    k_modal = omega * omega
+
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    qdd = np.zeros(n)
+    z = np.zeros((n_u, n_d))
+    zd = np.zeros((n_u, n_d))
+    zdd = np.zeros((n_u, n_d))
+
+    q_out = np.zeros((n_steps + 1, n))
+    qdd_out = np.zeros((n_steps + 1, n))
+    f_out = np.zeros((n_steps + 1 if record_forces else 1, n_w))
+    z_out = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
+    if record_forces:
+        f_out[0, :] = load
+
+    pq = np.empty(n)
+    pc = np.empty(n)
+    pz = np.empty((n_u, n_d))
+    pcz = np.empty((n_u, n_d))
+    s_mat = np.empty((n, n))
+    rb = np.empty(n)
+    rz = np.empty((n_u, n_d))
+    avb = np.zeros((n_u, n_d, n))
+    abv = np.zeros((n_u, n, n_d))
+    active = np.zeros(n_u, dtype=np.bool_)
+    phi = np.empty(n)
+    dphi = np.empty(n)
+    ddphi = np.empty(n)
+
+    for step in range(n_steps):
+        for i in range(n):
+            pq[i] = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
+            pc[i] = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
+        for u in range(n_u):
+            for d in range(n_d):
+                pz[u, d] = a0 * z[u, d] + a2 * zd[u, d] + a3 * zdd[u, d]
+                pcz[u, d] = a1 * z[u, d] + a4 * zd[u, d] + a5 * zdd[u, d]
+            for d in range(n_d):
+                s = 0.0
+                for e in range(n_d):
+                    s += um[u, d, e] * pz[u, e] + uc[u, d, e] * pcz[u, e]
+                rz[u, d] = s
+            if active[u]:
+                avb[u, :, :] = 0.0
+                abv[u, :, :] = 0.0
+                active[u] = False
+        for i in range(n):
+            for j in range(n):
+                s_mat[i, j] = 0.0
+            s_mat[i, i] = k_modal[i] + a0 + a1 * c_modal[i]
+            rb[i] = pq[i] + c_modal[i] * pc[i]
+
+        for p in range(ptr[step], ptr[step + 1]):  # the wheelsets on the deck at t + dt
+            w = pair_wheel[p]
+            for i in range(n):
+                phi[i] = pair_phi[p, i]
+                dphi[i] = pair_dphi[p, i]
+                ddphi[i] = pair_ddphi[p, i]
+            phi_pq = 0.0
+            phi_pc = 0.0
+            dphi_pc = 0.0
+            for i in range(n):
+                phi_pq += phi[i] * pq[i]
+                phi_pc += phi[i] * pc[i]
+                dphi_pc += dphi[i] * pc[i]
+            m, k, c = mw[w], kw[w], cw[w]
+            for i in range(n):
+                rb[i] += load[w] * phi[i]
+                rb[i] += m * phi[i] * (phi_pq + 2.0 * vc * dphi_pc) + c * phi[i] * phi_pc
+                for j in range(n):
+                    s_mat[i, j] += phi[i] * (
+                        (a0 * m + a1 * c + k) * phi[j]
+                        + (2.0 * a1 * vc * m + vc * c) * dphi[j]
+                        + vc * vc * m * ddphi[j]
+                    )
+            u = unit[w]
+            if u < 0:
+                continue
+            active[u] = True
+            l_pcz = 0.0
+            for d in range(n_d):
+                l_pcz += lever[w, d] * pcz[u, d]
+            kc = k + a1 * c
+            for i in range(n):
+                rb[i] -= c * phi[i] * l_pcz
+            for d in range(n_d):
+                ld = lever[w, d]
+                if ld == 0.0:
+                    continue
+                rz[u, d] -= c * ld * phi_pc
+                for i in range(n):
+                    avb[u, d, i] -= ld * (kc * phi[i] + vc * c * dphi[i])
+                    abv[u, i, d] -= kc * phi[i] * ld
+
+        # condense the active units onto q: S -= A_bz A_zz^-1 A_zb, r -= A_bz A_zz^-1 r_z
+        for u in range(n_u):
+            if not active[u]:
+                continue
+            for d in range(n_d):
+                y = 0.0
+                for e in range(n_d):
+                    y += uinv[u, d, e] * rz[u, e]
+                for i in range(n):
+                    rb[i] -= abv[u, i, d] * y
+                for j in range(n):
+                    yj = 0.0
+                    for e in range(n_d):
+                        yj += uinv[u, d, e] * avb[u, e, j]
+                    for i in range(n):
+                        s_mat[i, j] -= abv[u, i, d] * yj
+        q1 = _solve(s_mat, rb)
+
+        for i in range(n):
+            acc = a0 * (q1[i] - q[i]) - a2 * qd[i] - a3 * qdd[i]
+            qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc)
+            qdd[i] = acc
+            q[i] = q1[i]
+        for u in range(n_u):
+            for d in range(n_d):
+                r = rz[u, d]
+                if active[u]:
+                    for i in range(n):
+                        r -= avb[u, d, i] * q[i]
+                rz[u, d] = r
+            for d in range(n_d):
+                z1 = 0.0
+                for e in range(n_d):
+                    z1 += uinv[u, d, e] * rz[u, e]
+                acc = a0 * (z1 - z[u, d]) - a2 * zd[u, d] - a3 * zdd[u, d]
+                zd[u, d] += dt * ((1.0 - gam) * zdd[u, d] + gam * acc)
+                zdd[u, d] = acc
+                z[u, d] = z1
+
+        for i in range(n):
+            q_out[step + 1, i] = q[i]
+            qdd_out[step + 1, i] = qdd[i]
+        if record_units:
+            for u in range(n_u):
+                for d in range(n_d):
+                    z_out[step + 1, u * n_d + d] = z[u, d]
+        if record_forces:
+            # F_w = F_G - M_w V'' + k_w (l . z - V) + c_w (l . z' - V'); V = 0 off the deck
+            for w in range(n_w):
+                f = load[w]
+                u = unit[w]
+                if u >= 0:
+                    for d in range(n_d):
+                        f += kw[w] * lever[w, d] * z[u, d] + cw[w] * lever[w, d] * zd[u, d]
+                f_out[step + 1, w] = f
+            for p in range(ptr[step], ptr[step + 1]):
+                w = pair_wheel[p]
+                vw = 0.0
+                vwd = 0.0
+                vwdd = 0.0
+                for i in range(n):
+                    ph = pair_phi[p, i]
+                    dph = pair_dphi[p, i]
+                    vw += ph * q[i]
+                    vwd += ph * qd[i] + vc * dph * q[i]
+                    vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] + vc * vc * pair_ddphi[p, i] * q[i]
+                f_out[step + 1, w] -= mw[w] * vwdd + kw[w] * vw + cw[w] * vwd
+    return q_out, qdd_out, f_out, z_out, q, qd
