@@ -23,7 +23,9 @@ def test_simulate_writes_schema(tmp_path, capsys):
         for name in ("u_mid", "a_mid", "a_mid_filtered", "axle_offset", "axle_load",
                      "daf_u", "u_static", "a_max", "contact_force"):  # fmt: skip
             assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
-        assert ds.time.attrs["units"] == "s"
+    with xr.open_dataset(out, decode_times=False) as ds:  # seconds, not dates
+        assert ds.time.attrs["units"] == "seconds since 1970-01-01 00:00:00"
+        assert ds.time.attrs["standard_name"] == "time" and float(ds.time[1]) == 0.001
         assert ds.u_mid.attrs["units"] == "m" and ds.a_mid.attrs["units"] == "m s-2"
         assert ds.sizes["axle"] == 40
         assert ds.attrs["param_model"] == "c" and ds.attrs["param_alpha"] == 1.0

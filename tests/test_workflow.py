@@ -266,3 +266,17 @@ def test_killed_run_restarts_cleanly(tmp_path):
         with xr.open_dataset(path) as ds:
             assert ds.sizes["model"] == 4
     assert not list(points.glob(".*.tmp"))
+
+
+def test_fault_campaign_killed_runs_resume_to_identical_results(tmp_path):
+    """Ten runs SIGKILLed at random moments, unlocked and resumed: every final file equals
+    an uninterrupted run's, number by number, and no half-written file is ever seen.
+    Two runs at once in one directory: the second refuses, the first completes."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from fault_campaign import campaign, concurrent
+
+    counts = campaign(10, seed=2009, work=tmp_path, log=lambda *_: None)
+    assert counts["survived"] == counts["runs"] == 10
+    assert counts["killed_mid_way"] >= 5, counts
+    refusal = concurrent(tmp_path)
+    assert "lock" in refusal.lower(), refusal[-500:]

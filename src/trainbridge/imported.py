@@ -273,6 +273,7 @@ def write_modes_file(bridge: BridgeBase, path: str | Path, n_modes: int, dx: flo
                      "mode number"}),
         },
         attrs={"title": f"modes of bridge {bridge.name}", "Conventions": "CF-1.10",
+               "history": "trainbridge.imported.write_modes_file",
                "spans": list(bridge.spans), "normalisation": "mass",
                "source": "trainbridge.imported.write_modes_file"},
     )  # fmt: skip

@@ -33,6 +33,13 @@ ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
 
 Variable = tuple[tuple[str, ...], np.ndarray, dict[str, Any]]
 
+#: CF-1.10 time coordinate (section 4.4 asks for "units since epoch"): seconds since the
+#: moment the first axle enters the deck, written with the Unix epoch standing for that
+#: moment. Readers get seconds with xr.open_dataset(..., decode_times=False), as
+#: open_result does; decoded, t = 0 reads 1970-01-01T00:00:00.
+TIME_UNITS = "seconds since 1970-01-01 00:00:00"
+TIME_ATTRS = {"standard_name": "time", "axis": "T", "calendar": "proleptic_gregorian"}
+
 
 @dataclass
 class Record:
@@ -113,7 +120,13 @@ def point_record(
         "mode_damping_ratio": _var("mode", case.basis.zeta, "1", "modal damping ratio"),
     }  # fmt: skip
     coords = {
-        "time": _var("time", result.time, "s", "time since the first axle entered the deck"),
+        "time": _var(
+            "time",
+            result.time,
+            TIME_UNITS,
+            "time since the first axle entered the deck (the epoch stands for that moment)",
+            **TIME_ATTRS,
+        ),
         "axle": _var("axle", np.arange(1, system.axle_offset.size + 1), "1", "axle number"),
         "mode": _var("mode", np.arange(1, case.basis.n_modes + 1), "1", "bridge mode number"),
     }
@@ -161,6 +174,7 @@ def point_record(
     attrs = {
         "title": f"{params.model} passage of {t.name} over {b.name}",
         "Conventions": "CF-1.10",
+        "history": f"trainbridge {__version__} simulate",
         "source": f"trainbridge {__version__}",
         "trainbridge_version": __version__,
         "model": params.model,
@@ -281,6 +295,8 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     """Write `ds` to `path` atomically (a temporary file in the same folder, then rename);
     every data variable with dimensions is compressed (ENCODING)."""
     encoding = {name: dict(ENCODING) for name, var in ds.data_vars.items() if var.ndim > 0}
+    # CF 2.5.1: a coordinate variable must not have a _FillValue
+    encoding.update({name: {"_FillValue": None} for name in ds.coords})
     return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding))
 
 
@@ -308,9 +324,10 @@ def _write_nc4(record: Record, path: str) -> None:
                 values = values.astype(object)
             else:
                 compress = name in record.data and values.ndim > 0
+                fill = np.nan if values.dtype.kind == "f" and name in record.data else None
                 var = nc.createVariable(
                     name, values.dtype, dims, zlib=compress, complevel=4, shuffle=True,
-                    fill_value=np.nan if values.dtype.kind == "f" else None,
+                    fill_value=fill,
                 )  # fmt: skip
             var.setncatts(attrs)
             created.append((var, values))
@@ -326,7 +343,7 @@ def open_result(path: str | Path, required: tuple[str, ...] = ()) -> xr.Dataset:
     import xarray as xr
 
     try:
-        with xr.open_dataset(path) as ds:
+        with xr.open_dataset(path, decode_times=False) as ds:
             missing = [v for v in required if v not in ds.variables]
             if missing:
                 raise ValueError(f"variables {', '.join(missing)} are missing")

@@ -74,6 +74,8 @@ def aggregate(grid: dict) -> xr.Dataset:
         all_coords[d] = (d, coords[d], {"units": UNITS[d][0], "long_name": UNITS[d][1]})
     attrs = {
         "title": f"study {grid['name']}: {', '.join(models)} over {' x '.join(dims)}",
+        "Conventions": "CF-1.10",
+        "history": f"trainbridge {tb_version} aggregate of {len(grid['points'])} point files",
         "study": grid["name"],
         "train_file": grid["train"],
         "bridge_file": grid.get("bridge", ""),
