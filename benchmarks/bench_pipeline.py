@@ -12,13 +12,14 @@ results/. The machine is noisy: medians of a few runs, no assertions.
 
 import argparse
 import os
-import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from fault_campaign import copy_repo
 
 REPO = Path(__file__).resolve().parents[1]
 PY = sys.executable
@@ -90,15 +91,7 @@ def per_run(full: bool) -> None:
     if not full:
         return
     with tempfile.TemporaryDirectory() as tmp:
-        root = Path(tmp)
-        for name in ("Snakefile", "workflow", "config", "src", "CITATION.cff"):
-            src = REPO / name
-            ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
-            if src.is_dir():
-                shutil.copytree(src, root / name, symlinks=True, ignore=ignore)
-            else:
-                shutil.copy2(src, root / name)
-        (root / "profiles").symlink_to("workflow/profiles")
+        root = copy_repo(Path(tmp))
         env = {**os.environ, "PYTHONPATH": str(root / "src")}
         run = [PY, "-m", "snakemake", "--cores", "2"]
         for target in (["paper"], []):

@@ -30,8 +30,9 @@ CONFIG = "config/test/faults.yaml"
 TARGETS = ["results/studies/speed.nc", "results/tables/speed.csv"]
 
 
-def scratch(root: Path) -> Path:
-    """A copy of the repository (with its own src/ on PYTHONPATH) and the campaign config."""
+def copy_repo(root: Path) -> Path:
+    """A scratch copy of what the workflow needs (run it with root/src on PYTHONPATH);
+    also used by tests/wfhelpers.py and benchmarks/bench_pipeline.py."""
     root.mkdir(parents=True, exist_ok=True)
     for name in ("Snakefile", "workflow", "config", "src", "CITATION.cff"):
         src = REPO / name
@@ -41,6 +42,12 @@ def scratch(root: Path) -> Path:
         else:
             shutil.copy2(src, root / name)
     (root / "profiles").symlink_to("workflow/profiles")
+    return root
+
+
+def scratch(root: Path) -> Path:
+    """A copy of the repository and the campaign config."""
+    copy_repo(root)
     cfg = yaml.safe_load((root / "config/test/config.yaml").read_text())
     cfg["studies"] = {"speed": {"models": ["moving", "c"],
                                 "sweep": {"alpha": [0.6, 0.8, 0.9, 1.0, 1.1]}}}  # fmt: skip

@@ -1,26 +1,19 @@
 """Helpers of the end-to-end tests: a scratch copy of the repo and Snakemake runs in it."""
 
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "benchmarks"))
+from fault_campaign import copy_repo  # noqa: E402  (one copy helper for tests and benchmarks)
+
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TEST_CONFIG = "config/test/config.yaml"
 
 
-def _copy_repo(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "src", "CITATION.cff"):
-        src = REPO / name
-        if src.is_dir():
-            shutil.copytree(src, dest / name, symlinks=True,
-                            ignore=shutil.ignore_patterns("*.egg-info", "__pycache__"))  # fmt: skip
-        else:
-            shutil.copy2(src, dest / name)
-    (dest / "profiles").symlink_to("workflow/profiles")
-    return dest
+_copy_repo = copy_repo
 
 
 def _env(root: Path) -> dict[str, str]:
