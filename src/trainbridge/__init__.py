@@ -15,6 +15,9 @@ from typing import TYPE_CHECKING
 from trainbridge.version import __version__
 
 _EXPORTS = {
+    "AxleTrain": "trainbridge.catalogue",
+    "load_train": "trainbridge.catalogue",
+    "load_bridge": "trainbridge.bridge",
     "Bridge": "trainbridge.bridge",
     "InputError": "trainbridge.errors",
     "write_netcdf": "trainbridge.io",
@@ -30,6 +33,7 @@ _EXPORTS = {
 
 __all__ = [
     "MODELS",
+    "AxleTrain",
     "Bridge",
     "CouplingSystem",
     "InputError",
@@ -38,13 +42,16 @@ __all__ = [
     "VehicleType",
     "__version__",
     "assemble",
+    "load_bridge",
+    "load_train",
     "run",
     "simulate",
     "write_netcdf",
 ]
 
 if TYPE_CHECKING:
-    from trainbridge.bridge import Bridge
+    from trainbridge.bridge import Bridge, load_bridge
+    from trainbridge.catalogue import AxleTrain, load_train
     from trainbridge.errors import InputError
     from trainbridge.io import write_netcdf
     from trainbridge.loadmodels import MODELS, CouplingSystem, assemble

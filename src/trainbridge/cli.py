@@ -50,7 +50,8 @@ def _parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--contact-forces", action="store_true", help="store contact forces")
     s.add_argument("--vehicle-dofs", action="store_true", help="store vehicle displacements")
-    s.add_argument("--train", help="train YAML file (default: ETR500Y)")
+    s.add_argument("--train", help="train: etr500y (default), hslm-a1 ... hslm-a10, or a file "
+                   "(vehicle data YAML, or axle loads as YAML or CSV)")  # fmt: skip
     s.add_argument("--bridge", help="bridge YAML file: analytic, fe or modes (default: the "
                    "paper's 34 m bridge)")  # fmt: skip
     s.add_argument("--out", required=True, help="output NetCDF file")
@@ -62,7 +63,7 @@ def _parser() -> argparse.ArgumentParser:
         help="extra global attribute for the file (repeatable), e.g. code_version=...",
     )
     i = sub.add_parser("info", help="print Table 1, the bridge's modes and derived quantities")
-    i.add_argument("--train", help="train YAML file (default: ETR500Y)")
+    i.add_argument("--train", help="train name or file (default: etr500y)")
     i.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
     md = sub.add_parser("modes", help="print a bridge's modes and draw the first mode shapes")
     md.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
@@ -83,10 +84,11 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
 
 def _simulate(args: argparse.Namespace) -> None:
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
+    from trainbridge.catalogue import load_train
     from trainbridge.io import stack_records, write_record
     from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
     from trainbridge.simulation import run_record
-    from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+    from trainbridge.train import DEFAULT_TRAIN_FILE
 
     models = args.model.split(",")
     if not args.out.endswith(".nc"):
@@ -113,7 +115,7 @@ def _simulate(args: argparse.Namespace) -> None:
         )
         for model in models
     ]  # every model checked before any simulation starts
-    train = Train.from_file(args.train or DEFAULT_TRAIN_FILE)
+    train = load_train(args.train or DEFAULT_TRAIN_FILE)
     bridge = load_bridge(args.bridge or DEFAULT_BRIDGE_FILE)
     results = [run_record(params, train=train, bridge=bridge) for params in all_params]
     record = results[0] if len(results) == 1 else stack_records(results)
@@ -148,10 +150,21 @@ def modes_table(bridge) -> str:
 def info_table(train_file: str | None = None, bridge_file: str | None = None) -> str:
     """Table 1 of the paper and the derived quantities of section 3, as text."""
     from trainbridge.bridge import DEFAULT_BRIDGE_FILE, load_bridge
+    from trainbridge.catalogue import load_train
     from trainbridge.train import DEFAULT_TRAIN_FILE, VEHICLE_FIELDS, Train
 
-    train = Train.from_file(train_file or DEFAULT_TRAIN_FILE)
+    train = load_train(train_file or DEFAULT_TRAIN_FILE)
     bridge = load_bridge(bridge_file or DEFAULT_BRIDGE_FILE)
+    if not isinstance(train, Train):  # axle loads only
+        v_crit = train.critical_speed(bridge)
+        return "\n".join([
+            f"{train.name}: {train.axle_offsets.size} axles over {train.length:g} m, total "
+            f"{train.total_load / 1e3:,.0f} kN (axle loads {train.axle_loads.min() / 1e3:g}-"
+            f"{train.axle_loads.max() / 1e3:g} kN; moving loads only)", "",
+            modes_table(bridge), "",
+            f"d = {train.characteristic_length:g} m, alpha = 1 at f_b d = {v_crit:.2f} m/s = "
+            f"{v_crit * 3.6:.1f} km/h",
+        ])  # fmt: skip
     names = list(train.vehicles)
     lines = [f"{train.name}: " + " + ".join(train.formation), ""]
     lines.append(f"{'item':<52}{'unit':<8}" + "".join(f"{n:>16}" for n in names))
@@ -259,7 +272,10 @@ def entry() -> None:
     temporary name and renamed); skipping the interpreter's teardown of numba, xarray and
     friends saves ~0.17 s, which counts when a workflow starts hundreds of these processes.
     """
-    code = main()
-    sys.stdout.flush()
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. `trainbridge info | head`: the reader has gone
+        code = 0
     sys.stderr.flush()
     os._exit(code)

@@ -91,6 +91,11 @@ def assemble(model: str, train: Train) -> CouplingSystem:
     """The coupling system of `train` under load model `model` (one of MODELS)."""
     if model not in MODELS:
         raise InputError(f"unknown load model '{model}' (accepted: {', '.join(MODELS)})")
+    if model != "moving" and not hasattr(train, "vehicles"):
+        raise InputError(
+            f"model '{model}' needs vehicle data; train '{train.name}' is axle "
+            "loads only (use --model moving, or a train file with vehicles)"
+        )
     offsets, loads = train.axle_offsets, train.axle_loads
     n_w = offsets.size
     if model == "moving":

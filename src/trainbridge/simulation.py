@@ -11,6 +11,7 @@ import numpy as np
 
 from trainbridge import postprocess
 from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
+from trainbridge.catalogue import AxleTrain, load_train
 from trainbridge.errors import InputError
 from trainbridge.integrator import NewmarkResult, newmark
 from trainbridge.io import Record, point_record, to_dataset
@@ -40,7 +41,7 @@ class Case:
     """The resolved bridge (with its modal basis), train and speed of one simulation."""
 
     bridge: BridgeBase
-    train: Train
+    train: Train | AxleTrain
     speed: float  # m/s
     n_modes: int
     scale: dict[str, float]
@@ -56,11 +57,15 @@ def resolve(
     base_bridge = (
         bridge if isinstance(bridge, BridgeBase) else load_bridge(bridge or DEFAULT_BRIDGE_FILE)
     )
-    base_train = train if isinstance(train, Train) else Train.from_file(train or DEFAULT_TRAIN_FILE)
+    base_train = (
+        train if isinstance(train, Train | AxleTrain) else load_train(train or DEFAULT_TRAIN_FILE)
+    )
     new_bridge = base_bridge.with_ei_factor(params.ei_factor)
     if params.zeta is not None:
         new_bridge = new_bridge.with_damping_ratio(params.zeta)
     kappa_target = params.kappa if params.kappa is not None else base_train.kappa(base_bridge)
+    if isinstance(base_train, AxleTrain):
+        return _resolve_axle_train(params, base_train, new_bridge)
     if params.gamma is not None and not math.isfinite(new_bridge.mass):
         raise InputError(f"'gamma' needs the bridge mass: bridge '{new_bridge.name}' does not "
                          "give it (total_mass or mass_per_length in its modes file)")  # fmt: skip
@@ -73,14 +78,31 @@ def resolve(
     else:
         speed = params.speed_kmh / 3.6
     n_modes = params.n_modes or new_bridge.default_n_modes()
-    fs_needed = 2.0 * new_bridge.cutoff_frequency
-    if 1.0 / params.dt <= fs_needed:
-        raise InputError(
-            f"'dt' = {params.dt:g} s is too coarse: the {new_bridge.cutoff_frequency:g} Hz "
-            f"filter needs dt < {1 / fs_needed:g} s"
-        )
+    _check_dt(params, new_bridge)
     scale = {"mass_factor": m_factor, "stiffness_factor": k_factor, "damping_factor": c_factor}
     return Case(new_bridge, new_train, speed, n_modes, scale, new_bridge.basis(n_modes))
+
+
+def _resolve_axle_train(params: SimulationParameters, train: AxleTrain, bridge) -> Case:
+    """A train of axle loads: no vehicle to scale, so kappa and gamma cannot be set."""
+    if params.kappa is not None or params.gamma is not None:
+        raise InputError(f"train '{train.name}' is axle loads only: 'kappa' and 'gamma' need "
+                         "a train with vehicle data (e.g. etr500y)")  # fmt: skip
+    speed = (params.alpha * train.critical_speed(bridge) if params.alpha is not None
+             else params.speed_kmh / 3.6)  # fmt: skip
+    n_modes = params.n_modes or bridge.default_n_modes()
+    _check_dt(params, bridge)
+    scale = {"mass_factor": 1.0, "stiffness_factor": 1.0, "damping_factor": 1.0}
+    return Case(bridge, train, speed, n_modes, scale, bridge.basis(n_modes))
+
+
+def _check_dt(params: SimulationParameters, bridge) -> None:
+    fs_needed = 2.0 * bridge.cutoff_frequency
+    if 1.0 / params.dt <= fs_needed:
+        raise InputError(
+            f"'dt' = {params.dt:g} s is too coarse: the {bridge.cutoff_frequency:g} Hz "
+            f"filter needs dt < {1 / fs_needed:g} s"
+        )
 
 
 def simulate(

@@ -21,7 +21,7 @@ def _check_files(cfg):
     config's default train and bridge; other files are tagged by their stem).
     """
     from trainbridge.bridge import load_bridge
-    from trainbridge.train import Train
+    from trainbridge.catalogue import load_train
 
     trains = {
         cfg["train"],
@@ -35,7 +35,7 @@ def _check_files(cfg):
         for path in sorted(bridges):
             load_bridge(path)
         for path in sorted(trains):
-            Train.from_file(path)
+            load_train(path)
     except InputError as exc:
         raise ValueError(f"config: {exc}") from None
     return (
@@ -118,8 +118,11 @@ def point_file(point):
 def point_inputs(wildcards):
     """The train and bridge files of a point: editing one reruns its points."""
     point = POINTS[wildcards.point]
+    train = TRAIN_FILES[point.train]
     return {
-        "train": TRAIN_FILES[point.train],
+        "train": (
+            [train] if Path(train).is_file() else []
+        ),  # a catalogue name is no file
         "bridge": _bridge_files(BRIDGE_FILES[point.bridge]),
     }
 

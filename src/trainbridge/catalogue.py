@@ -1,0 +1,192 @@
+"""Train catalogue: names usable wherever a train is asked for, and axle-load trains.
+
+- `etr500y`: the paper's train (vehicle data: every load model);
+- `hslm-a1` ... `hslm-a10`, and the set `hslm`: EN 1991-2 Annex E, Table E.1 and
+  Figure E.1, the High Speed Load Model A (moving loads only);
+- a file: a vehicle-data YAML file (as etr500y.yaml) or an axle-load train, in YAML
+  (`axles: {positions: [m], loads: [N]}`) or CSV (columns `position_m,load_N`), for any
+  real train as a moving load.
+
+HSLM-A geometry (Figure E.1), N coaches of length D, bogie wheelbase d, axle load P:
+power car axles at 0, 3, 14 and 17 m; the end coach's front bogie has its first axle
+3.525 m behind the last power-car axle; then N + 1 articulated bogies at spacing D, the
+first one's front axle D - (3.525 + d) / 2 behind the end-coach bogie's front axle; the
+rear half mirrors the front. 2 N + 14 axles, all of load P.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from trainbridge._fields import as_number, load_yaml
+from trainbridge.errors import InputError
+
+#: EN 1991-2 Table E.1: name -> (N coaches, coach length D [m], wheelbase d [m], P [kN])
+HSLM_A = {
+    "hslm-a1": (18, 18.0, 2.0, 170.0), "hslm-a2": (17, 19.0, 3.5, 200.0),
+    "hslm-a3": (16, 20.0, 2.0, 180.0), "hslm-a4": (15, 21.0, 3.0, 190.0),
+    "hslm-a5": (14, 22.0, 2.0, 170.0), "hslm-a6": (13, 23.0, 2.0, 180.0),
+    "hslm-a7": (13, 24.0, 2.0, 190.0), "hslm-a8": (12, 25.0, 2.5, 190.0),
+    "hslm-a9": (11, 26.0, 2.0, 210.0), "hslm-a10": (11, 27.0, 2.0, 210.0),
+}  # fmt: skip
+#: Sets of names
+SETS = {"hslm": tuple(HSLM_A)}
+
+
+@dataclass(frozen=True)
+class AxleTrain:
+    """A train as axle loads only: positions behind the first axle (m) and loads (N).
+
+    characteristic_length: the d of alpha = v / (f_b d) (eq. 12); for an HSLM train its
+    coach length D, whose resonances sit at v = f_n D / i.
+    """
+
+    name: str
+    axle_offsets: np.ndarray
+    axle_loads: np.ndarray
+    characteristic_length: float
+
+    def __post_init__(self) -> None:
+        where = f"train '{self.name}'"
+        off, loads = np.asarray(self.axle_offsets), np.asarray(self.axle_loads)
+        if off.ndim != 1 or off.size == 0 or off.shape != loads.shape:
+            raise InputError(f"{where}: 'positions' and 'loads' must list one value per axle")
+        if not (np.all(np.isfinite(off)) and np.all(np.isfinite(loads))):
+            raise InputError(f"{where}: axle positions and loads must be finite numbers")
+        if off[0] != 0.0 or np.any(np.diff(off) < 0):
+            raise InputError(f"{where}: axle 'positions' must start at 0 m and not decrease")
+        if np.any(loads <= 0):
+            raise InputError(f"{where}: axle 'loads' must be > 0 (N)")
+        if not (math.isfinite(self.characteristic_length) and self.characteristic_length > 0):
+            raise InputError(f"{where}: 'characteristic_length' must be > 0 (m)")
+
+    @property
+    def length(self) -> float:
+        """First to last axle (m)."""
+        return float(self.axle_offsets[-1])
+
+    @property
+    def total_load(self) -> float:
+        """Sum of the axle loads (N)."""
+        return float(np.sum(self.axle_loads))
+
+    def critical_speed(self, bridge) -> float:
+        """v = f_b d (m/s), eq. (12), with d the characteristic length."""
+        return bridge.f1 * self.characteristic_length
+
+    def kappa(self, bridge) -> float:
+        """Not defined without vehicle data (NaN)."""
+        return math.nan
+
+    def gamma(self, bridge) -> float:
+        """Not defined without vehicle data (NaN)."""
+        return math.nan
+
+    def scaled(self, mass: float = 1.0, stiffness: float = 1.0, damping: float = 1.0):
+        if (mass, stiffness, damping) != (1.0, 1.0, 1.0):
+            raise InputError(f"train '{self.name}' is axle loads only: 'kappa' and 'gamma' "
+                             "need a train with vehicle data")  # fmt: skip
+        return self
+
+
+def hslm_a(name: str) -> AxleTrain:
+    """HSLM-A train `name` (hslm-a1 ... hslm-a10) from EN 1991-2 Table E.1 and Figure E.1."""
+    n, coach, d, p_kn = HSLM_A[name]
+    front = [0.0, 3.0, 14.0, 17.0, 20.525, 20.525 + d]
+    first = 20.525 + coach - (3.525 + d) / 2
+    for k in range(n + 1):
+        front += [first + k * coach, first + k * coach + d]
+    length = front[-1] + first  # the rear half mirrors the front about the middle
+    rear = [length - x for x in reversed(front[:6])]
+    axles = np.array(front + rear)
+    return AxleTrain(name, axles, np.full(axles.size, p_kn * 1e3), coach)
+
+
+def names(spec: str) -> list[str]:
+    """A comma list of catalogue names, sets or files -> the individual entries."""
+    out = []
+    for item in (s.strip() for s in spec.split(",")):
+        out.extend(SETS.get(item, (item,)))
+    return out
+
+
+def load_train(spec: str | Path):
+    """A train from a catalogue name (etr500y, hslm-a1 ... hslm-a10) or a file: vehicle
+    data (YAML with `vehicles:`) or axle loads (YAML with `axles:`, or CSV)."""
+    from trainbridge.train import DEFAULT_TRAIN_FILE, Train
+
+    text = str(spec)
+    if text in HSLM_A:
+        return hslm_a(text)
+    if text == "etr500y":
+        return Train.from_file(DEFAULT_TRAIN_FILE)
+    path = Path(text)
+    if text in SETS:
+        raise InputError(f"train '{text}' is a set of trains ({', '.join(SETS[text])}); "
+                         "give one of them")  # fmt: skip
+    if not path.is_file() and (path.suffix in (".yaml", ".yml", ".csv") or "/" in text):
+        raise InputError(f"train file '{text}' not found")
+    if not path.is_file():
+        known = ", ".join(["etr500y", *HSLM_A])
+        raise InputError(f"train '{text}' is neither a file nor a known train (known: {known})")
+    if path.suffix == ".csv":
+        return _axles_from_csv(path)
+    data = load_yaml(path, "train")
+    if "axles" in data:
+        return _axles_from_yaml(path, data)
+    return Train.from_file(path)
+
+
+def _axles_from_yaml(path: Path, data: dict) -> AxleTrain:
+    where = f"train file '{path}'"
+    unknown = sorted(set(data) - {"name", "description", "axles", "characteristic_length"})
+    if unknown:
+        raise InputError(f"{where}: unknown field(s) {', '.join(unknown)} (accepted: name, "
+                         "description, axles, characteristic_length)")  # fmt: skip
+    axles = data["axles"]
+    if not isinstance(axles, dict) or set(axles) != {"positions", "loads"}:
+        raise InputError(f"{where}: field 'axles' must hold 'positions' (m) and 'loads' (N)")
+    values = {}
+    for key, unit in (("positions", "m"), ("loads", "N")):
+        items = axles[key]
+        if not isinstance(items, list) or not items or any(as_number(v) is None for v in items):
+            raise InputError(f"{where}: field 'axles.{key}' must be a list of numbers ({unit})")
+        values[key] = np.array([as_number(v) for v in items])
+    d = as_number(data.get("characteristic_length"))
+    if d is None:
+        raise InputError(
+            f"{where}: field 'characteristic_length' (m, the d of alpha = "
+            "v / (f_b d), e.g. the coach length) is missing or not a number"
+        )
+    try:
+        return AxleTrain(str(data.get("name", path.stem)), values["positions"], values["loads"], d)
+    except InputError as exc:
+        raise InputError(f"{where}: {str(exc).split(': ', 1)[-1]}") from None
+
+
+def _axles_from_csv(path: Path) -> AxleTrain:
+    where = f"train file '{path}'"
+    lines = path.read_text().splitlines()
+    header = next((i for i, line in enumerate(lines) if not line.startswith("#")), len(lines))
+    try:
+        table = np.genfromtxt(path, delimiter=",", names=True, skip_header=header)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{where} is not a readable CSV file: {exc}") from None
+    if table.dtype.names is None or not {"position_m", "load_N"} <= set(table.dtype.names):
+        raise InputError(f"{where}: needs the columns position_m and load_N")
+    d = None
+    for line in lines[:header]:
+        if line.startswith("# characteristic_length:"):
+            d = as_number(line.split(":", 1)[1].strip().split()[0])
+    if d is None:
+        raise InputError(f"{where}: a line '# characteristic_length: <m>' is missing (the d "
+                         "of alpha = v / (f_b d), e.g. the coach length)")  # fmt: skip
+    try:
+        return AxleTrain(path.stem, np.atleast_1d(table["position_m"]),
+                         np.atleast_1d(table["load_N"]), d)  # fmt: skip
+    except InputError as exc:
+        raise InputError(f"{where}: {str(exc).split(': ', 1)[-1]}") from None
