@@ -96,7 +96,12 @@ def _validate_points():
     """Every point's parameters pass the core's checks before any job starts."""
     from trainbridge.parameters import SimulationParameters  # no xarray, no numba
 
+    from trainbridge.catalogue import AxleTrain, load_train
+    from trainbridge.loadmodels import assemble
+
     sim = config["simulation"]
+    axle_trains = {tag: t for tag, path in TRAIN_FILES.items()
+                   if isinstance(t := load_train(path), AxleTrain)}  # fmt: skip
     for point in POINTS.values():
         for model in point.models:
             try:
@@ -107,6 +112,8 @@ def _validate_points():
                     n_modes=sim["n_modes"],
                     **dict(point.params),
                 )
+                if point.train in axle_trains:  # axle loads only: the moving load only
+                    assemble(model, axle_trains[point.train])
             except InputError as exc:
                 raise ValueError(f"config: point {point.name}: {exc}") from None
 
