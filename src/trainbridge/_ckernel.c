@@ -65,9 +65,9 @@ int newmark_kernel(
     const int64_t nz = n_u * n_d;
     int status = 0;
 
-    /* one block of scratch memory */
-    size_t doubles = 8 * (size_t)n + 3 * (size_t)n + (size_t)n * n + 8 * (size_t)nz
-                     + 2 * (size_t)nz * n + 4 * (size_t)n;
+    /* one block of scratch memory: 12 vectors of n, s_mat (n x n), 6 unit arrays of nz,
+       avb and abv (nz x n each) */
+    size_t doubles = 12 * (size_t)n + (size_t)n * n + 6 * (size_t)nz + 2 * (size_t)nz * n;
     double *mem = calloc(doubles > 0 ? doubles : 1, sizeof(double));
     char *active = calloc(n_u > 0 ? (size_t)n_u : 1, 1);
     if (!mem || !active) {
@@ -77,14 +77,12 @@ int newmark_kernel(
     }
     double *q = mem, *qd = q + n, *qdd = qd + n, *pq = qdd + n, *pc = pq + n, *rb = pc + n;
     double *c_modal = rb + n, *k_modal = c_modal + n;
-    double *phi = k_modal + n, *dphi = phi + n, *ddphi = dphi + n;
-    double *s_mat = ddphi + n;
+    double *phi = k_modal + n, *dphi = phi + n, *ddphi = dphi + n, *q1 = ddphi + n;
+    double *s_mat = q1 + n;
     double *z = s_mat + n * n, *zd = z + nz, *zdd = zd + nz, *pz = zdd + nz, *pcz = pz + nz;
-    double *rz = pcz + nz, *spare = rz + nz;
-    double *avb = spare + 2 * nz; /* (n_u, n_d, n) */
-    double *abv = avb + nz * n;   /* (n_u, n, n_d) */
-    double *q1 = abv + nz * n, *rb_copy = q1 + n;
-    (void)rb_copy;
+    double *rz = pcz + nz;
+    double *avb = rz + nz;      /* (n_u, n_d, n) */
+    double *abv = avb + nz * n; /* (n_u, n, n_d) */
 
     for (int64_t i = 0; i < n; i++) {
         c_modal[i] = 2.0 * zeta[i] * omega[i];

@@ -155,6 +155,8 @@ def _run_c(dt, n_steps, omega, zeta, ptr, wheel, phi, dphi, ddphi, load, mw, kw,
         unit, lever.reshape(-1), n_u, n_d, um.reshape(-1), uc.reshape(-1), uinv.reshape(-1),
         beta, gam, vc, int(record_forces), int(record_units), q, qdd, f, z, q_end, qd_end,
     )  # fmt: skip
+    if status == 2:
+        raise MemoryError("the C kernel could not allocate its scratch memory")
     if status:
         q[:] = np.nan  # a singular effective matrix: reported by _check_bounded
     return q, qdd, f, z, q_end, qd_end
