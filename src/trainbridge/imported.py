@@ -61,6 +61,7 @@ class ModesBridge(BridgeBase):
     name: str = "imported-modes"
     frequency_range: str = "en1991-2"
     output_points: tuple[float, ...] = ()
+    data_file: str = ""  # the modes file this bridge was read from
 
     @property
     def length(self) -> float:
@@ -173,6 +174,7 @@ class ModesBridge(BridgeBase):
             name=name,
             frequency_range=frequency_range_of(data, where),
             output_points=output_points_of(data, where, float(x[-1])),
+            data_file=str(path),
         )
 
 

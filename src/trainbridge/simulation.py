@@ -188,7 +188,9 @@ def passage_record(params: SimulationParameters, case: Case, system: CouplingSys
     points and on the deck grid.
     """
     b, basis = case.bridge, case.basis
-    result = integrate(params, case, system)
+    outputs = b.outputs
+    phi_out = basis.phi(outputs)
+    result = integrate(params, case, system, phi_out)
     tail = postprocess.free_vibration_tail(
         basis,
         result.modal_displacement_end,
@@ -198,8 +200,7 @@ def passage_record(params: SimulationParameters, case: Case, system: CouplingSys
     )
     acc_f = postprocess.lowpass(result.modal_acceleration, params.dt, b.cutoff_frequency,
                                 tail=tail)  # fmt: skip
-    outputs = b.outputs
-    a_filt = acc_f @ basis.phi(outputs).T
+    a_filt = acc_f @ phi_out.T
     u_sta = postprocess.static_deflection(basis, system.axle_offset, system.axle_load,
                                           float(outputs[0]))  # fmt: skip
     return point_record(

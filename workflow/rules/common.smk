@@ -2,7 +2,6 @@
 
 import hashlib
 import sys
-from functools import lru_cache
 from importlib.util import find_spec
 from pathlib import Path
 
@@ -17,8 +16,7 @@ shell.prefix(f'set -euo pipefail; PATH="{Path(sys.executable).parent}:$PATH"; ')
 def _check_files(cfg):
     """Train and bridge files exist and are valid, before any job starts.
 
-    Returns the name tags of the train files and of the bridge files ('' for the
-    config's default train and bridge; other files are tagged by their stem).
+    Returns the trains and the bridges, read once, by file (or catalogue name).
     """
     from trainbridge.bridge import load_bridge
     from trainbridge.catalogue import load_train
@@ -32,28 +30,23 @@ def _check_files(cfg):
         *(s["bridge"] for s in cfg["studies"].values() if s.get("bridge")),
     }
     try:
-        for path in sorted(bridges):
-            load_bridge(path)
-        for path in sorted(trains):
-            load_train(path)
+        return (
+            {path: load_train(path) for path in sorted(trains)},
+            {path: load_bridge(path) for path in sorted(bridges)},
+        )
     except InputError as exc:
         raise ValueError(f"config: {exc}") from None
-    return (
-        {t: "" if t == cfg["train"] else Path(t).stem for t in trains},
-        {b: "" if b == cfg["bridge"] else Path(b).stem for b in bridges},
-    )
 
 
-@lru_cache(maxsize=None)
+def _tags(files, default):
+    """Name tags of files: '' for the config's default, else the file's stem."""
+    return {f: "" if f == default else Path(f).stem for f in files}
+
+
 def _bridge_files(path):
-    """A bridge file and, for imported modes, the data file it names (read once: this is
-    an input function of every point job)."""
-    from trainbridge._fields import load_yaml
-
-    data = load_yaml(path, "bridge")
-    if data.get("model") == "modes":
-        return [path, str(Path(path).parent / data["file"])]
-    return [path]
+    """A bridge file and, for imported modes, the data file it names."""
+    data_file = getattr(BRIDGES[path], "data_file", "")
+    return [path, data_file] if data_file else [path]
 
 
 def _code_version():
@@ -74,7 +67,9 @@ def _code_version():
     return digest.hexdigest()[:16]
 
 
-TRAIN_TAGS, BRIDGE_TAGS = _check_files(config)
+TRAINS, BRIDGES = _check_files(config)
+TRAIN_TAGS = _tags(TRAINS, config["train"])
+BRIDGE_TAGS = _tags(BRIDGES, config["bridge"])
 TRAIN_FILES = {tag: path for path, tag in TRAIN_TAGS.items()}
 BRIDGE_FILES = {tag: path for path, tag in BRIDGE_TAGS.items()}
 try:
@@ -96,12 +91,12 @@ def _validate_points():
     """Every point's parameters pass the core's checks before any job starts."""
     from trainbridge.parameters import SimulationParameters  # no xarray, no numba
 
-    from trainbridge.catalogue import AxleTrain, load_train
+    from trainbridge.catalogue import AxleTrain
     from trainbridge.loadmodels import assemble
 
     sim = config["simulation"]
-    axle_trains = {tag: t for tag, path in TRAIN_FILES.items()
-                   if isinstance(t := load_train(path), AxleTrain)}  # fmt: skip
+    axle_trains = {tag: TRAINS[path] for tag, path in TRAIN_FILES.items()
+                   if isinstance(TRAINS[path], AxleTrain)}  # fmt: skip
     for point in POINTS.values():
         for model in point.models:
             try:
