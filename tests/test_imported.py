@@ -144,3 +144,13 @@ def test_gamma_needs_a_bridge_mass(tmp_path, bridge):
     (tmp_path / "b.yaml").write_text("model: modes\nfile: n.nc\nnormalisation: mass\n")
     with pytest.raises(InputError, match="gamma"):
         simulate("c", alpha=1.0, gamma=2.0, bridge=tmp_path / "b.yaml")
+
+
+def test_a_file_with_only_the_modes_below_the_cut_off(tmp_path, bridge):
+    """Three modes, all that the file has: the default mode count stops there."""
+    write_modes_file(bridge, tmp_path / "m.nc", 3)
+    (tmp_path / "b.yaml").write_text("model: modes\nfile: m.nc\nfrequency_range: liu2009\n")
+    ours = simulate("moving", alpha=1.0, bridge=tmp_path / "b.yaml")
+    ref = simulate("moving", alpha=1.0)
+    assert ours.sizes["mode"] == 3
+    assert float(ours.a_max) == pytest.approx(float(ref.a_max), rel=1e-4)

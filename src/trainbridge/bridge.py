@@ -115,9 +115,14 @@ class BridgeBase:
         """Every mode up to the cut-off frequency, at least three (EN 1991-2, 6.4.6.5)."""
         f_cut = self.cutoff_frequency
         n = 3
-        while float(self.frequencies(n + 1)[n]) <= f_cut * (1 + 1e-12):
+        while n < self.max_modes and float(self.frequencies(n + 1)[n]) <= f_cut * (1 + 1e-12):
             n += 1
         return n
+
+    @property
+    def max_modes(self) -> float:
+        """How many modes the bridge can give (inf, but for imported modes)."""
+        return math.inf
 
     @property
     def damping_ratio(self) -> float:

@@ -77,6 +77,11 @@ class ModesBridge(BridgeBase):
         """Total deck mass (kg), NaN when the file does not give it."""
         return self.total_mass
 
+    @property
+    def max_modes(self) -> int:
+        """The modes the file holds."""
+        return int(self.mode_frequencies.size)
+
     def frequencies(self, n_modes: int) -> np.ndarray:
         if n_modes > self.mode_frequencies.size:
             raise InputError(f"bridge '{self.name}': {n_modes} modes needed, the file has "
