@@ -23,6 +23,7 @@ include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/archive.smk"
+include: "workflow/rules/checks.smk"
 
 
 # on a cluster, only the simulations are submitted; the rest is quick and runs here
@@ -34,6 +35,9 @@ localrules:
     table1,
     claims,
     archive,
+    checks,
+    check_summary,
+    check_figure,
 
 
 rule all:
@@ -45,6 +49,13 @@ rule all:
         "results/tables/table1.csv",
         "results/tables/table1.md",
         "results/tables/claims.md",
+        CHECK_OUTPUTS,
+
+
+# `snakemake --cores 2 checks`: only the Eurocode checks of config['checks']
+rule checks:
+    input:
+        CHECK_OUTPUTS,
 
 
 # `snakemake --cores 2 paper`: only the reproduction (figures 3-13, Table 1, the claims)

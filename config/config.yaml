@@ -57,5 +57,12 @@ studies:
     sweep:
       alpha: [{start: 0.2, stop: 1.2, step: 0.02}]
 
+# Eurocode dynamic checks (EN 1991-2 6.4.6, EN 1990 A2.4.4), one check file each
+# (docs/checks.md); `snakemake --cores 2 checks` makes only these.
+checks:
+  - config/checks/liu2009_34m.yaml
+  - config/checks/short_15m.yaml
+  - config/checks/two_span_2x20.yaml
+
 archive:
   include_points: false   # true: every per-point time history goes into the archive too

@@ -84,6 +84,12 @@ properties:
               type: array
               minItems: 1
               items: {type: number, minimum: 0, exclusiveMaximum: 1}
+  checks:
+    type: array
+    default: []
+    uniqueItems: true
+    items: {type: string, pattern: "^[A-Za-z0-9._/-]+[.]ya?ml$"}
+    description: check files (docs/checks.md), each a Eurocode dynamic check
   archive:
     type: object
     additionalProperties: false

@@ -119,7 +119,7 @@ def test_editing_plotting_code_reruns_only_figures(done):
     try:
         script.write_text(original + "\n# an edit\n")
         jobs = planned(done)
-        assert jobs == {"figure": 13, "all": 1}
+        assert jobs == {"figure": 13, "check_figure": 4, "all": 1}
     finally:
         script.write_text(original)
         os.utime(script, (1, 1))

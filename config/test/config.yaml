@@ -40,5 +40,7 @@ studies:
     bridge: config/bridges/two_span_2x20.yaml
     sweep:
       alpha: [0.5, 1.0]
+checks:
+  - config/test/checks/tiny.yaml
 archive:
   include_points: true

@@ -248,6 +248,111 @@ int newmark_kernel(
     return status;
 }
 
+/* The moving-load speed sweep of trainbridge.envelope (numba twin: _numba_kernel._moving_sweep).
+ *
+ * A train of constant loads over a linear modal bridge: each mode is an independent
+ * oscillator q'' + 2 zeta w q' + w^2 q = G(x), with G(x) = sum_w P_w phi(x - o_w) the modal
+ * load as a function of the front axle's position x, tabulated once per train on the grid
+ * x_j = j dx (g_table, (n_x, n)); the speed only sets where x = v k dt is sampled. Per speed:
+ * Newmark (beta, gam) over n_steps[s] + n_tail steps (the tail is free vibration, so that
+ * the filter sees no edge), the accelerations filtered forward and backward by the
+ * second-order sections `sos` (n_sec x 6, zero phase), then the maxima over steps 0..n_steps:
+ * u_max (downward), a_max (|filtered a| at the output point), a_deck (|filtered a| on the
+ * grid phi_grid (n_g, n); grid points are visited only where the bound grid_bound * |a| can
+ * beat the maximum so far, which keeps the result exact). scratch: (n_steps + n_tail + 1) x n.
+ */
+int moving_sweep(
+    double dt, int64_t n, const double *omega, const double *zeta, int64_t n_x, double dx,
+    const double *restrict g_table, int64_t n_s, const double *speeds, const int64_t *n_steps,
+    int64_t n_tail, const double *restrict phi_out, int64_t n_g, const double *restrict phi_grid,
+    double grid_bound, int64_t n_sec, const double *sos, double beta, double gam,
+    double *restrict scratch, double *u_max, double *a_max, double *a_deck) {
+    const double a0 = 1.0 / (beta * dt * dt);
+    const double a1 = gam / (beta * dt);
+    const double a2 = 1.0 / (beta * dt);
+    const double a3 = 1.0 / (2.0 * beta) - 1.0;
+    const double a4 = gam / beta - 1.0;
+    const double a5 = dt * (gam / (2.0 * beta) - 1.0);
+    double *mem = calloc(7 * (size_t)n + 1, sizeof(double));
+    if (!mem) return 2;
+    double *restrict q = mem, *restrict qd = q + n, *restrict qdd = qd + n;
+    double *restrict c_modal = qdd + n, *restrict s_inv = c_modal + n;
+    double *restrict z1 = s_inv + n, *restrict z2 = z1 + n; /* filter states */
+    for (int64_t i = 0; i < n; i++) {
+        c_modal[i] = 2.0 * zeta[i] * omega[i];
+        s_inv[i] = 1.0 / (omega[i] * omega[i] + a0 + a1 * c_modal[i]);
+    }
+    for (int64_t s = 0; s < n_s; s++) {
+        const int64_t total = n_steps[s] + n_tail;
+        const double step_x = speeds[s] * dt / dx;
+        double u_best = 0.0;
+        for (int64_t i = 0; i < n; i++) q[i] = qd[i] = qdd[i] = scratch[i] = 0.0;
+        for (int64_t k = 1; k <= total; k++) {
+            double x = k * step_x;
+            int64_t j = (int64_t)x;
+            double frac = x - (double)j;
+            const double *g0 = g_table + j * n, *g1 = g0 + n;
+            int on = j + 1 < n_x;
+            double u = 0.0;
+            for (int64_t i = 0; i < n; i++) {
+                double f = on ? (1.0 - frac) * g0[i] + frac * g1[i] : 0.0;
+                double pq = a0 * q[i] + a2 * qd[i] + a3 * qdd[i];
+                double pc = a1 * q[i] + a4 * qd[i] + a5 * qdd[i];
+                double q1 = (f + pq + c_modal[i] * pc) * s_inv[i];
+                double acc = a0 * (q1 - q[i]) - a2 * qd[i] - a3 * qdd[i];
+                qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc);
+                qdd[i] = acc;
+                q[i] = q1;
+                u += phi_out[i] * q1;
+                scratch[k * n + i] = acc;
+            }
+            if (k <= n_steps[s] && u > u_best) u_best = u;
+        }
+        /* zero-phase low-pass: the sections one after the other (transposed direct form
+           II, every mode at once), forward, then the same backward */
+        for (int pass = 0; pass < 2; pass++) {
+            for (int64_t c = 0; c < n_sec; c++) {
+                const double b0 = sos[6 * c], b1 = sos[6 * c + 1], b2 = sos[6 * c + 2];
+                const double f1 = sos[6 * c + 4], f2 = sos[6 * c + 5];
+                for (int64_t i = 0; i < n; i++) z1[i] = z2[i] = 0.0;
+                for (int64_t kk = 0; kk <= total; kk++) {
+                    double *row = scratch + (pass == 0 ? kk : total - kk) * n;
+                    for (int64_t i = 0; i < n; i++) {
+                        double y = row[i];
+                        double out = b0 * y + z1[i];
+                        z1[i] = b1 * y - f1 * out + z2[i];
+                        z2[i] = b2 * y - f2 * out;
+                        row[i] = out;
+                    }
+                }
+            }
+        }
+        double a_best = 0.0;
+        for (int64_t k = 0; k <= n_steps[s]; k++) {
+            double a = 0.0;
+            for (int64_t i = 0; i < n; i++) a += phi_out[i] * scratch[k * n + i];
+            if (fabs(a) > a_best) a_best = fabs(a);
+        }
+        double deck_best = a_best;
+        for (int64_t k = 0; k <= n_steps[s]; k++) {
+            const double *acc = scratch + k * n;
+            double norm = 0.0;
+            for (int64_t i = 0; i < n; i++) norm += acc[i] * acc[i];
+            if (grid_bound * sqrt(norm) <= deck_best) continue;
+            for (int64_t g = 0; g < n_g; g++) {
+                double a = 0.0;
+                for (int64_t i = 0; i < n; i++) a += phi_grid[g * n + i] * acc[i];
+                if (fabs(a) > deck_best) deck_best = fabs(a);
+            }
+        }
+        u_max[s] = u_best;
+        a_max[s] = a_best;
+        a_deck[s] = deck_best;
+    }
+    free(mem);
+    return 0;
+}
+
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_ckernel",
                                     "Compiled Newmark kernel (called through ctypes).", -1,
                                     NULL};

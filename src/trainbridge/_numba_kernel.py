@@ -215,3 +215,90 @@ def _newmark_kernel(
                     vwdd += ph * qdd[i] + 2.0 * vc * dph * qd[i] + vc * vc * pair_ddphi[p, i] * q[i]
                 f_out[step + 1, w] -= mw[w] * vwdd + kw[w] * vw + cw[w] * vwd
     return q_out, qdd_out, f_out, z_out, q, qd
+
+
+@numba.njit(cache=True, nogil=True)
+def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out, phi_grid,
+                  grid_bound, sos, beta, gam, scratch):  # fmt: skip
+    """The moving-load speed sweep (see moving_sweep in _ckernel.c, its line-by-line twin)."""
+    n = omega.size
+    n_x = g_table.shape[0]
+    n_sec = sos.shape[0]
+    a0 = 1.0 / (beta * dt * dt)
+    a1 = gam / (beta * dt)
+    a2 = 1.0 / (beta * dt)
+    a3 = 1.0 / (2.0 * beta) - 1.0
+    a4 = gam / beta - 1.0
+    a5 = dt * (gam / (2.0 * beta) - 1.0)
+    c_modal = 2.0 * zeta * omega
+    s_inv = 1.0 / (omega * omega + a0 + a1 * c_modal)
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    qdd = np.zeros(n)
+    n_s = speeds.size
+    u_max = np.zeros(n_s)
+    a_max = np.zeros(n_s)
+    a_deck = np.zeros(n_s)
+    for s in range(n_s):
+        total = n_steps[s] + n_tail
+        step_x = speeds[s] * dt / dx
+        u_best = 0.0
+        q[:] = 0.0
+        qd[:] = 0.0
+        qdd[:] = 0.0
+        scratch[0, :] = 0.0
+        for k in range(1, total + 1):
+            x = k * step_x
+            j = int(x)
+            frac = x - j
+            u = 0.0
+            for i in range(n):
+                f = 0.0
+                if j + 1 < n_x:
+                    f = (1.0 - frac) * g_table[j, i] + frac * g_table[j + 1, i]
+                pq = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
+                pc = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
+                q1 = (f + pq + c_modal[i] * pc) * s_inv[i]
+                acc = a0 * (q1 - q[i]) - a2 * qd[i] - a3 * qdd[i]
+                qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc)
+                qdd[i] = acc
+                q[i] = q1
+                u += phi_out[i] * q1
+                scratch[k, i] = acc
+            if k <= n_steps[s] and u > u_best:
+                u_best = u
+        for rev in range(2):
+            for c in range(n_sec):
+                b0, b1, b2, f1, f2 = sos[c, 0], sos[c, 1], sos[c, 2], sos[c, 4], sos[c, 5]
+                z1 = np.zeros(n)
+                z2 = np.zeros(n)
+                for kk in range(total + 1):
+                    k = kk if rev == 0 else total - kk
+                    for i in range(n):
+                        y = scratch[k, i]
+                        out = b0 * y + z1[i]
+                        z1[i] = b1 * y - f1 * out + z2[i]
+                        z2[i] = b2 * y - f2 * out
+                        scratch[k, i] = out
+        a_best = 0.0
+        for k in range(n_steps[s] + 1):
+            a = 0.0
+            for i in range(n):
+                a += phi_out[i] * scratch[k, i]
+            a_best = max(a_best, abs(a))
+        deck_best = a_best
+        for k in range(n_steps[s] + 1):
+            norm = 0.0
+            for i in range(n):
+                norm += scratch[k, i] * scratch[k, i]
+            if grid_bound * np.sqrt(norm) <= deck_best:
+                continue
+            for g in range(phi_grid.shape[0]):
+                a = 0.0
+                for i in range(n):
+                    a += phi_grid[g, i] * scratch[k, i]
+                deck_best = max(deck_best, abs(a))
+        u_max[s] = u_best
+        a_max[s] = a_best
+        a_deck[s] = deck_best
+    return u_max, a_max, a_deck

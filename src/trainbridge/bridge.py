@@ -148,6 +148,11 @@ class BridgeBase:
     def with_ei_factor(self, factor: float):
         raise NotImplementedError
 
+    def with_mass_factor(self, factor: float):
+        """The same bridge with its mass multiplied by `factor` (EN 1991-2 6.4.6.3.2: lower
+        and upper estimates of the mass); damping ratios per mode are kept."""
+        raise NotImplementedError
+
     def describe(self) -> str:
         """One line: kind, spans, damping."""
         spans = " + ".join(f"{s:g}" for s in self.spans)
@@ -234,6 +239,10 @@ class Bridge(BridgeBase):
         _check_factor(factor)
         return dataclasses.replace(self, bending_stiffness=self.bending_stiffness * factor)
 
+    def with_mass_factor(self, factor: float) -> Bridge:
+        _check_factor(factor, "mass_factor")
+        return dataclasses.replace(self, mass_per_length=self.mass_per_length * factor)
+
     def with_damping_ratio(self, zeta: float) -> Bridge:
         """The same bridge with modal damping ratio `zeta` (section 3.5)."""
         return dataclasses.replace(self, damping_ratio=zeta, damping=None)
@@ -261,9 +270,9 @@ class Bridge(BridgeBase):
         )
 
 
-def _check_factor(factor: float) -> None:
+def _check_factor(factor: float, name: str = "ei_factor") -> None:
     if not (math.isfinite(factor) and factor > 0):
-        raise InputError(f"'ei_factor' must be > 0, got {factor:g}")
+        raise InputError(f"'{name}' must be > 0, got {factor:g}")
 
 
 def _check_range(value: str, where: str) -> None:

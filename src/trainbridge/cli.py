@@ -1,4 +1,4 @@
-"""Command line: `trainbridge simulate ...`, `trainbridge info ...`, `trainbridge modes ...`.
+"""Command line: `trainbridge simulate | info | modes | envelope | check ...`.
 
 Bad input exits with status 2 and one line on stderr naming the field; nothing is written.
 """
@@ -69,6 +69,25 @@ def _parser() -> argparse.ArgumentParser:
     md.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
     md.add_argument("--n-modes", type=int, help="modes to list and draw (default: Eurocode)")
     md.add_argument("--plot", help="PNG or PDF file for the mode shapes")
+    e = sub.add_parser("envelope", help="maxima of many passages: trains x speeds x models")
+    e.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    e.add_argument("--train", default="hslm", help="comma list of trains, sets or files "
+                   "(default: hslm = hslm-a1 ... hslm-a10)")  # fmt: skip
+    e.add_argument("--speed-kmh", default="140:420:1",
+                   help="START:STOP:STEP (stop included) or a comma list, km/h")  # fmt: skip
+    e.add_argument("--model", default="moving", help=f"comma list of {', '.join(MODELS)}")
+    e.add_argument("--zeta", type=float, help="bridge damping ratio (default: the bridge's)")
+    e.add_argument("--n-modes", type=int, help="number of bridge modes (default: Eurocode)")
+    e.add_argument("--method", default="auto", help="auto, fast (moving load) or newmark")
+    e.add_argument("--threads", type=int, help="threads (default: every core)")
+    e.add_argument("--out", required=True, help="output NetCDF file")
+    c = sub.add_parser("check", help="the EN 1991-2 / EN 1990 dynamic check of a check file")
+    c.add_argument("check", help="check YAML file (see docs/checks.md)")
+    c.add_argument("--variant", help="one job: the mass variant (lower, upper or nominal)")
+    c.add_argument("--train", help="one job: the train (a label of the check's trains)")
+    c.add_argument("--out", help="one job: its envelope NetCDF file")
+    c.add_argument("--out-dir", help="the whole check: folder for the envelopes and summary")
+    c.add_argument("--threads", type=int, default=1, help="threads per envelope (default 1)")
     return p
 
 
@@ -128,6 +147,54 @@ def _simulate(args: argparse.Namespace) -> None:
             f"a_max = {one.value('a_max'):.4f} m/s2"
         )
     print(f"-> {args.out}")
+
+
+def _envelope(args: argparse.Namespace) -> None:
+    from trainbridge.envelope import _stderr, speed_envelope, summary_table
+    from trainbridge.io import write_netcdf
+
+    if not args.out.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    ds = speed_envelope(args.bridge, args.train, args.speed_kmh, args.model, zeta=args.zeta,
+                        n_modes=args.n_modes, method=args.method, threads=args.threads,
+                        progress=_stderr)  # fmt: skip
+    write_netcdf(ds, args.out)
+    print(summary_table(ds))
+    print(f"-> {args.out}")
+
+
+def _check(args: argparse.Namespace) -> None:
+    from trainbridge import checks
+    from trainbridge.envelope import _stderr
+    from trainbridge.io import write_netcdf
+
+    check = checks.load_check(args.check)
+    one = (args.variant, args.train, args.out)
+    if any(one) and not all(one):
+        raise InputError("one check job needs '--variant', '--train' and '--out' together")
+    if args.out and not args.out.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    if all(one):
+        check.bridge(args.variant), check.train(args.train)  # names checked before the work
+        write_netcdf(checks.envelope_job(check, args.variant, args.train, args.threads,
+                                         _stderr), args.out)  # fmt: skip
+        print(f"-> {args.out}")
+        return
+    if not args.out_dir:
+        raise InputError("give '--out-dir DIR' (the whole check) or '--variant', '--train' "
+                         "and '--out' (one job)")  # fmt: skip
+    folder = Path(args.out_dir)
+    envelopes = {}
+    for variant in check.variants:
+        for label in check.train_labels:
+            path = folder / "envelopes" / variant / f"{label}.nc"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            ds = checks.envelope_job(check, variant, label, args.threads, _stderr)
+            write_netcdf(ds, path)
+            envelopes[(variant, label)] = ds
+    rows = checks.summary(check, envelopes)
+    checks.write_summary(check, rows, folder)
+    print((folder / "summary.md").read_text())
 
 
 def modes_table(bridge) -> str:
@@ -254,6 +321,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             _simulate(args)
         elif args.command == "modes":
             _modes(args)
+        elif args.command == "envelope":
+            _envelope(args)
+        elif args.command == "check":
+            _check(args)
         else:
             print(info_table(args.train, args.bridge))
     except InputError as exc:

@@ -156,6 +156,13 @@ class FEBridge(BridgeBase):
                          for s in self.sections)  # fmt: skip
         return dataclasses.replace(self, sections=sections)
 
+    def with_mass_factor(self, factor: float) -> FEBridge:
+        """The same bridge with the mass per length multiplied by `factor` everywhere."""
+        _check_factor(factor, "mass_factor")
+        sections = tuple(dataclasses.replace(s, mass_per_length=s.mass_per_length * factor)
+                         for s in self.sections)  # fmt: skip
+        return dataclasses.replace(self, sections=sections)
+
     @classmethod
     def from_data(cls, data: dict[str, Any], where: str, name: str) -> FEBridge:
         """An FE bridge from a parsed bridge file (`model: fe`)."""

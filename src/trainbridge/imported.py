@@ -99,6 +99,14 @@ class ModesBridge(BridgeBase):
         _check_factor(factor)
         return dataclasses.replace(self, mode_frequencies=self.mode_frequencies * math.sqrt(factor))
 
+    def with_mass_factor(self, factor: float) -> ModesBridge:
+        """Mass x factor everywhere: frequencies and mass-normalised shapes / sqrt(factor)."""
+        _check_factor(factor, "mass_factor")
+        root = math.sqrt(factor)
+        return dataclasses.replace(self, mode_frequencies=self.mode_frequencies / root,
+                                   values=self.values / root, slopes=self.slopes / root,
+                                   total_mass=self.total_mass * factor)  # fmt: skip
+
     @classmethod
     def from_data(cls, data: dict[str, Any], where: str, name: str, folder: Path) -> ModesBridge:
         """A modes bridge from a parsed bridge file (`model: modes`)."""

@@ -112,18 +112,37 @@ def _check_bounded(q, table, system, basis, dt, label) -> None:
 
 @cache
 def _c_library():
-    """The compiled kernel (ctypes), or None where it was not built."""
+    """The compiled kernels (ctypes), or None where they were not built."""
     spec = find_spec("trainbridge._ckernel")
     if spec is None or spec.origin is None:
         return None
     lib = ctypes.CDLL(spec.origin)
-    fn = lib.newmark_kernel
     i8, f8 = ctypes.c_int64, ctypes.c_double
-    fn.argtypes = [f8, i8, i8, _F8, _F8, _I8, _I8, _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8,
-                   _I8, _F8, i8, i8, _F8, _F8, _F8, f8, f8, f8, ctypes.c_int, ctypes.c_int,
-                   _F8, _F8, _F8, _F8, _F8, _F8]  # fmt: skip
-    fn.restype = ctypes.c_int
-    return fn
+    lib.newmark_kernel.argtypes = [
+        f8, i8, i8, _F8, _F8, _I8, _I8, _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8, _I8, _F8, i8,
+        i8, _F8, _F8, _F8, f8, f8, f8, ctypes.c_int, ctypes.c_int, _F8, _F8, _F8, _F8, _F8, _F8,
+    ]  # fmt: skip
+    lib.moving_sweep.argtypes = [f8, i8, _F8, _F8, i8, f8, _F8, i8, _F8, _I8, i8, _F8, i8, _F8,
+                                 f8, i8, _F8, f8, f8, _F8, _F8, _F8, _F8]  # fmt: skip
+    for fn in (lib.newmark_kernel, lib.moving_sweep):
+        fn.restype = ctypes.c_int
+    return lib
+
+
+def _moving_sweep_c(dt, omega, zeta, dx, table, speeds, steps, n_tail, phi_out, phi_grid,
+                    bound, sos, beta, gam, scratch):  # fmt: skip
+    """The compiled moving-load sweep (arguments as _numba_kernel._moving_sweep)."""
+    n_s = speeds.size
+    u_max, a_max, a_deck = np.zeros(n_s), np.zeros(n_s), np.zeros(n_s)
+    status = _c_library().moving_sweep(
+        dt, omega.size, omega, zeta, table.shape[0], dx, np.ascontiguousarray(table), n_s,
+        np.ascontiguousarray(speeds), np.ascontiguousarray(steps), n_tail, phi_out,
+        phi_grid.shape[0], np.ascontiguousarray(phi_grid), bound, sos.shape[0],
+        np.ascontiguousarray(sos), beta, gam, scratch, u_max, a_max, a_deck,
+    )  # fmt: skip
+    if status:
+        raise MemoryError("the C kernel could not allocate its scratch memory")
+    return u_max, a_max, a_deck
 
 
 def kernel_name() -> str:
@@ -150,7 +169,7 @@ def _run_c(dt, n_steps, omega, zeta, ptr, wheel, phi, dphi, ddphi, load, mw, kw,
     f = np.zeros((n_steps + 1 if record_forces else 1, n_w))
     z = np.zeros((n_steps + 1 if record_units else 1, n_u * n_d))
     q_end, qd_end = np.zeros(n), np.zeros(n)
-    status = _c_library()(
+    status = _c_library().newmark_kernel(
         dt, n_steps, n, omega, zeta, ptr, wheel, phi, dphi, ddphi, n_w, load, mw, kw, cw,
         unit, lever.reshape(-1), n_u, n_d, um.reshape(-1), uc.reshape(-1), uinv.reshape(-1),
         beta, gam, vc, int(record_forces), int(record_units), q, qdd, f, z, q_end, qd_end,

@@ -300,6 +300,11 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding))
 
 
+def write_text(path: str | Path, text: str) -> Path:
+    """Write a text file atomically (as write_netcdf)."""
+    return _atomic(path, lambda tmp: Path(tmp).write_text(text))
+
+
 def write_record(record: Record, path: str | Path) -> Path:
     """Write a Record atomically with netCDF4, as write_netcdf(to_dataset(record)) would."""
     return _atomic(path, lambda tmp: _write_nc4(record, tmp))

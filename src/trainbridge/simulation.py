@@ -191,15 +191,7 @@ def passage_record(params: SimulationParameters, case: Case, system: CouplingSys
     outputs = b.outputs
     phi_out = basis.phi(outputs)
     result = integrate(params, case, system, phi_out)
-    tail = postprocess.free_vibration_tail(
-        basis,
-        result.modal_displacement_end,
-        result.modal_velocity_end,
-        params.dt,
-        duration=max(1.0, 20.0 / b.cutoff_frequency),
-    )
-    acc_f = postprocess.lowpass(result.modal_acceleration, params.dt, b.cutoff_frequency,
-                                tail=tail)  # fmt: skip
+    acc_f = filtered_modal_acceleration(params, case, result)
     a_filt = acc_f @ phi_out.T
     u_sta = postprocess.static_deflection(basis, system.axle_offset, system.axle_load,
                                           float(outputs[0]))  # fmt: skip
@@ -212,3 +204,34 @@ def passage_record(params: SimulationParameters, case: Case, system: CouplingSys
         u_static=u_sta,
         a_deck_max=postprocess.deck_maximum(acc_f, basis.phi(b.deck_grid())),
     )
+
+
+def filtered_modal_acceleration(
+    params: SimulationParameters, case: Case, result: NewmarkResult
+) -> np.ndarray:
+    """Modal accelerations low-pass filtered at the bridge's cut-off frequency, each mode's
+    exact free vibration after the record appended first (no edge at the record's end)."""
+    b = case.bridge
+    tail = postprocess.free_vibration_tail(
+        case.basis,
+        result.modal_displacement_end,
+        result.modal_velocity_end,
+        params.dt,
+        duration=max(1.0, 20.0 / b.cutoff_frequency),
+    )
+    return postprocess.lowpass(result.modal_acceleration, params.dt, b.cutoff_frequency,
+                               tail=tail)  # fmt: skip
+
+
+def passage_maxima(
+    params: SimulationParameters,
+    case: Case,
+    result: NewmarkResult,
+    phi_out: np.ndarray,
+    phi_grid: np.ndarray,
+) -> tuple[float, float]:
+    """(a_max at the first point of phi_out, a_deck_max on phi_grid) of one passage (m s-2),
+    exactly as passage_record computes them."""
+    acc_f = filtered_modal_acceleration(params, case, result)
+    return (postprocess.a_max((acc_f @ phi_out.T)[:, 0]),
+            postprocess.deck_maximum(acc_f, phi_grid))  # fmt: skip

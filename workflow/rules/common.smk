@@ -286,3 +286,64 @@ def archive_inputs(wildcards):
     if config["archive"]["include_points"]:
         files["points"] = [point_file(p) for p in POINTS.values()]
     return files
+
+
+# Eurocode checks (docs/checks.md): every check file validated before any job starts
+def _load_checks(paths):
+    from trainbridge.checks import load_check
+
+    try:
+        checks = [load_check(p) for p in paths]
+    except InputError as exc:
+        raise ValueError(f"config: {exc}") from None
+    by_name = {c.name: c for c in checks}
+    if len(by_name) != len(checks):
+        raise ValueError("config: two check files have the same 'name'")
+    return by_name
+
+
+CHECKS = _load_checks(config["checks"])
+#: figures of every check; car_body only where a vehicle model runs
+CHECK_FIGURES = ["acceleration", "phi_dyn", "governing", "car_body"]
+
+
+def check_figures(name):
+    kinds = [k for k in CHECK_FIGURES if k != "car_body" or CHECKS[name].vehicle_model]
+    return expand("results/checks/{check}/figures/{kind}.{ext}", check=name, kind=kinds,
+                  ext=["pdf", "png"])  # fmt: skip
+
+
+CHECK_OUTPUTS = [
+    f
+    for name in CHECKS
+    for f in [
+        f"results/checks/{name}/summary.csv",
+        f"results/checks/{name}/summary.md",
+        *check_figures(name),
+    ]
+]
+
+
+def _check_inputs_of(check):
+    """A check's input files: the check file, its bridge (and modes data), train files."""
+    bridge = BRIDGES.get(check.bridge_file) or check.base_bridge()
+    data_file = getattr(bridge, "data_file", "")
+    trains = [t for t in check.train_specs.values() if Path(t).suffix]
+    return {"check": check.path,
+            "files": sorted({check.bridge_file, *([data_file] if data_file else []), *trains})}  # fmt: skip
+
+
+CHECK_FILES = {name: _check_inputs_of(c) for name, c in CHECKS.items()}
+
+
+def check_inputs(wildcards):
+    return CHECK_FILES[wildcards.check]
+
+
+def check_envelopes(wildcards):
+    check = CHECKS[wildcards.check]
+    return [
+        f"results/checks/{check.name}/envelopes/{variant}/{train}.nc"
+        for variant in check.variants
+        for train in check.train_labels
+    ]

@@ -1,0 +1,429 @@
+"""Speed envelopes: the maxima of many passages (trains x speeds x load models) in one call.
+
+For every (model, train, speed) the envelope holds the maxima an engineer checks: u_max
+(downward displacement at the first output point, the mid-span of span 1 by default),
+a_max (filtered acceleration there), a_deck_max (filtered acceleration anywhere on the deck,
+EN 1990 A2.4.4.2.1), daf_u = u_max / u_static and phi_dyn = daf_u - 1 (the phi'_dyn of
+EN 1991-2 6.4.6.5(3)), and for the vehicle models car_body_acc_max (vertical, any car).
+
+Two paths give the same numbers (tested to 0.1 %; in practice ~1e-6):
+
+- `newmark`: one full `simulate` passage per speed, through the coupled Newmark kernel:
+  every load model; the post-processing of `trainbridge.simulation.passage_record`.
+- `fast` (moving loads): a train of constant loads on a linear modal bridge makes every mode
+  an independent oscillator driven by G_n(x) = sum_w P_w phi_n(x - o_w), the modal load as a
+  function of the front axle's position x. G does not depend on the speed: it is tabulated
+  once per train (`modal_load_table`), and each speed only samples it at x = v k dt. The
+  sweep runs in one compiled loop (`moving_sweep` of `_ckernel.c`, or its numba twin);
+  the low-pass is the same Butterworth magnitude, applied as second-order sections forward
+  and backward instead of in the frequency domain.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from trainbridge import postprocess
+from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
+from trainbridge.catalogue import AxleTrain, load_train, names
+from trainbridge.errors import InputError
+from trainbridge.loadmodels import MODELS, assemble
+from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
+from trainbridge.train import Train
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from trainbridge.modal import ModalBasis
+
+#: Grid step of the tabulated modal load G(x) (m); HSLM-A axle positions are multiples.
+LOAD_TABLE_STEP = 0.005
+#: Free vibration appended before the fast path's backward filter pass (s): the filter's
+#: memory is a few periods of its cut-off, so the record's end has no edge.
+FILTER_TAIL = 0.25
+#: Low-pass of the car-body acceleration (Hz). EN 1990 A2.4.4.3 names no band; 20 Hz keeps
+#: the body and bogie motion a passenger feels and drops the wheel-rail content.
+CAR_BODY_CUTOFF_HZ = 20.0
+METHODS = ("auto", "fast", "newmark")
+VARIABLES = {
+    "u_max": ("m", "maximum vertical displacement at the first output point", True),
+    "a_max": ("m s-2", "maximum absolute filtered acceleration at the first output point", False),
+    "a_deck_max": ("m s-2", "maximum absolute filtered acceleration anywhere on the deck",
+                   False),
+    "daf_u": ("1", "dynamic amplification factor of the displacement, u_max / u_static", False),
+    "phi_dyn": ("1", "dynamic increment phi'_dyn = u_max / u_static - 1, EN 1991-2 6.4.6.5(3)",
+                False),
+    "car_body_acc_max": ("m s-2", f"maximum absolute car-body vertical acceleration, any car, "
+                         f"low-pass {CAR_BODY_CUTOFF_HZ:g} Hz", False),
+}  # fmt: skip
+
+
+def parse_speeds(text: str) -> np.ndarray:
+    """'START:STOP:STEP' (km/h, stop included) or a comma list of speeds -> speeds (km/h)."""
+    where = f"speed range '{text}'"
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if not all(math.isfinite(p) for p in parts) or step <= 0 or start <= 0:
+                raise InputError(f"{where}: START and STEP must be > 0 km/h (START:STOP:STEP)")
+            if stop < start:
+                raise InputError(f"{where} is empty: STOP is below START (START:STOP:STEP)")
+            n = math.floor((stop - start) / step + 1e-9)
+            return np.round(start + step * np.arange(n + 1), 9)
+        speeds = np.array([float(p) for p in text.split(",")])
+    except ValueError:
+        raise InputError(f"{where}: expected START:STOP:STEP or a comma list, in km/h") from None
+    return check_speeds(speeds, where)
+
+
+def check_speeds(speeds: Sequence[float] | np.ndarray, where: str = "speeds") -> np.ndarray:
+    """Speeds (km/h) as a sorted array of unique finite numbers > 0; InputError otherwise."""
+    speeds = np.asarray(speeds, dtype=float).reshape(-1)
+    if speeds.size == 0:
+        raise InputError(f"{where}: no speed given")
+    if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise InputError(f"{where}: every speed must be a number > 0 (km/h)")
+    return np.unique(speeds)
+
+
+@dataclass(frozen=True)
+class Deck:
+    """What an envelope needs of a bridge: its modal basis and where the maxima are sought."""
+
+    bridge: BridgeBase
+    basis: ModalBasis
+    phi_out: np.ndarray  # (n,) at the first output point
+    phi_grid: np.ndarray  # (n_grid, n) on the deck grid
+    cutoff: float  # Hz
+
+    @classmethod
+    def of(cls, bridge: BridgeBase, zeta: float | None = None, n_modes: int | None = None):
+        if zeta is not None:
+            bridge = bridge.with_damping_ratio(zeta)
+        basis = bridge.basis(n_modes or bridge.default_n_modes())
+        return cls(bridge, basis, basis.phi(bridge.outputs[:1])[0],
+                   np.ascontiguousarray(basis.phi(bridge.deck_grid())),
+                   bridge.cutoff_frequency)  # fmt: skip
+
+
+def modal_load_table(
+    basis: ModalBasis, axle_offset: np.ndarray, axle_load: np.ndarray, dx: float
+) -> np.ndarray:
+    """G_n(x_j) = sum_w P_w phi_n(x_j - o_w) (N kg^-1/2) at x_j = j dx, j = 0 .. until the
+    last axle has left the deck; shape (n_x, n). An axle between grid points is shared
+    between its two neighbours (linear interpolation of phi, error O(dx^2))."""
+    n_span = math.floor(basis.length / dx + 1e-9)
+    phi = basis.phi(np.arange(n_span + 1) * dx)  # (n_span + 1, n)
+    n_x = math.ceil((axle_offset[-1] + basis.length) / dx) + 3
+    table = np.zeros((n_x, basis.n_modes))
+    for offset, load in zip(axle_offset, axle_load, strict=True):
+        pos = offset / dx
+        j = math.floor(pos + 1e-9)
+        frac = max(0.0, pos - j)
+        table[j : j + n_span + 1] += (load * (1.0 - frac)) * phi
+        if frac > 1e-9:
+            table[j + 1 : j + n_span + 2] += (load * frac) * phi
+    return table
+
+
+def passage_steps(axle_offset: np.ndarray, length: float, speed: float, dt: float,
+                  free_time: float) -> int:  # fmt: skip
+    """Steps of one passage, as `simulation.integrate` takes them: until `free_time` s after
+    the last axle has left the deck."""
+    return math.ceil(((axle_offset[-1] + length) / speed + free_time) / dt - 1e-9)
+
+
+def moving_sweep(
+    deck: Deck,
+    train: Train | AxleTrain,
+    speeds_kmh: np.ndarray,
+    dt: float = DEFAULT_DT,
+    free_time: float = DEFAULT_FREE_TIME,
+) -> dict[str, np.ndarray]:
+    """The fast path: u_max, a_max, a_deck_max (arrays over speeds_kmh) of `train` as moving
+    loads, every speed in one compiled loop (module docstring)."""
+    from scipy.signal import butter
+
+    from trainbridge.integrator import kernel_name
+
+    basis = deck.basis
+    if 1.0 / dt <= 2.0 * deck.cutoff:
+        raise InputError(f"'dt' = {dt:g} s is too coarse for the {deck.cutoff:g} Hz filter")
+    offsets, loads = np.asarray(train.axle_offsets, float), np.asarray(train.axle_loads, float)
+    table = modal_load_table(basis, offsets, loads, LOAD_TABLE_STEP)
+    speeds = np.asarray(speeds_kmh, dtype=float) / 3.6
+    steps = np.array([passage_steps(offsets, basis.length, v, dt, free_time) for v in speeds],
+                     dtype=np.int64)  # fmt: skip
+    n_tail = round(max(FILTER_TAIL, 8.0 / deck.cutoff) / dt)
+    sos = np.ascontiguousarray(butter(postprocess.FILTER_ORDER, deck.cutoff, fs=1.0 / dt,
+                                      output="sos"))  # fmt: skip
+    scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
+    bound = float(np.sqrt((deck.phi_grid**2).sum(axis=1)).max()) * (1 + 1e-12)
+    omega = np.ascontiguousarray(basis.omega, dtype=float)
+    zeta = np.ascontiguousarray(basis.zeta, dtype=float)
+    phi_out = np.ascontiguousarray(deck.phi_out, dtype=float)
+    if kernel_name() == "c":
+        from trainbridge.integrator import _moving_sweep_c as sweep
+    else:
+        from trainbridge._numba_kernel import _moving_sweep as sweep
+    u_max, a_max, a_deck = sweep(float(dt), omega, zeta, LOAD_TABLE_STEP, table, speeds, steps,
+                                 int(n_tail), phi_out, deck.phi_grid, bound, sos, 0.25, 0.5,
+                                 scratch)  # fmt: skip
+    return {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck}
+
+
+def newmark_sweep(
+    deck: Deck,
+    train: Train | AxleTrain,
+    speeds_kmh: np.ndarray,
+    model: str,
+    dt: float = DEFAULT_DT,
+    free_time: float = DEFAULT_FREE_TIME,
+    progress: Callable[[int], None] | None = None,
+    threads: int | None = None,
+) -> dict[str, np.ndarray]:
+    """One coupled Newmark passage per speed (any load model): the maxima of each, with the
+    post-processing of `simulation.passage_record` (the same numbers as `simulate`).
+    Speeds run `threads` at a time (default: every core; the compiled kernel and the FFTs
+    release the GIL)."""
+    from trainbridge.simulation import Case, integrate, passage_maxima
+
+    system = assemble(model, train)
+    body = [i for i, name in enumerate(system.dof_names) if name.endswith("body")]
+    phi_out = deck.phi_out[None, :]
+
+    def one(speed_kmh: float) -> tuple[float, float, float, float]:
+        params = SimulationParameters(model=model, speed_kmh=float(speed_kmh), dt=dt,
+                                      free_time=free_time, vehicle_dofs=bool(body))  # fmt: skip
+        case = Case(deck.bridge, train, speed_kmh / 3.6, deck.basis.n_modes, {}, deck.basis)
+        result = integrate(params, case, system, phi_out)
+        a_max, a_deck = passage_maxima(params, case, result, phi_out, deck.phi_grid)
+        car_body = math.nan
+        if body:
+            car_body = postprocess.a_max(car_body_acceleration(result.unit_displacement[:, body],
+                                                               dt))  # fmt: skip
+        return float(np.max(result.displacement[:, 0])), a_max, a_deck, car_body
+
+    keys = ("u_max", "a_max", "a_deck_max", "car_body_acc_max")
+    out = {k: np.full(len(speeds_kmh), np.nan) for k in keys}
+    with ThreadPoolExecutor(_workers(threads, len(speeds_kmh))) as pool:
+        for s, values in enumerate(pool.map(one, speeds_kmh)):
+            for key, value in zip(keys, values, strict=True):
+                out[key][s] = value
+            if progress is not None:
+                progress(s + 1)
+    return out
+
+
+def car_body_acceleration(z: np.ndarray, dt: float) -> np.ndarray:
+    """Car-body vertical accelerations (m s-2) from Newmark displacements z (n_t, n_body):
+    the central second difference, which for the average-acceleration rule is exactly
+    (a_{k-1} + 2 a_k + a_{k+1}) / 4, then the CAR_BODY_CUTOFF_HZ low-pass."""
+    acc = np.zeros_like(z)
+    acc[1:-1] = (z[2:] - 2.0 * z[1:-1] + z[:-2]) / dt**2
+    return postprocess.lowpass(acc, dt, CAR_BODY_CUTOFF_HZ)
+
+
+def _workers(threads: int | None, jobs: int) -> int:
+    return max(1, min(threads or os.cpu_count() or 1, jobs))
+
+
+def speed_envelope(
+    bridge: BridgeBase | str | Path | None = None,
+    trains: str | Sequence[str | Path | Train | AxleTrain] = "hslm",
+    speeds_kmh: Sequence[float] | np.ndarray | str = "140:420:1",
+    models: str | Sequence[str] = ("moving",),
+    *,
+    zeta: float | None = None,
+    n_modes: int | None = None,
+    dt: float = DEFAULT_DT,
+    free_time: float = DEFAULT_FREE_TIME,
+    method: str = "auto",
+    threads: int | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """The speed envelope of `trains` (catalogue names, sets such as 'hslm', files or train
+    objects) over `bridge` at `speeds_kmh` (km/h; 'START:STOP:STEP' or values) for `models`.
+
+    method: 'fast' (moving loads only), 'newmark' (one simulate per speed), or 'auto' (fast
+    for the moving load, Newmark for the vehicle models). A vehicle model of a train without
+    vehicle data (an axle-load train) is NaN. Returns a Dataset on (model, train, speed_kmh)
+    with the variables of VARIABLES, u_static (train), and the governing speeds of a_deck_max
+    and u_max per (model, train). threads: trains swept at once by the fast path (default:
+    every core); progress: called with one line per finished sweep.
+    """
+    models = _models(models)
+    if method not in METHODS:
+        raise InputError(f"'method' must be one of {', '.join(METHODS)}, got {method!r}")
+    if method == "fast" and models != ["moving"]:
+        raise InputError("method 'fast' is for the moving load only (use 'auto' or 'newmark')")
+    speeds = parse_speeds(speeds_kmh) if isinstance(speeds_kmh, str) else check_speeds(speeds_kmh)
+    base = bridge if isinstance(bridge, BridgeBase) else load_bridge(bridge or DEFAULT_BRIDGE_FILE)
+    train_list = _trains(trains)
+    SimulationParameters(
+        model=models[0],
+        speed_kmh=float(speeds[0]),
+        dt=dt,
+        free_time=free_time,
+        zeta=zeta,
+        n_modes=n_modes,
+    )  # fmt: skip  (checks the inputs)
+    deck = Deck.of(base, zeta, n_modes)
+    shape = (len(models), len(train_list), speeds.size)
+    data = {k: np.full(shape, np.nan) for k in ("u_max", "a_max", "a_deck_max",
+                                                 "car_body_acc_max")}  # fmt: skip
+    say = progress or (lambda _msg: None)
+    u_static = np.array([postprocess.static_deflection(deck.basis, np.asarray(tr.axle_offsets),
+                                                       np.asarray(tr.axle_loads),
+                                                       float(base.outputs[0]))
+                         for _, tr in train_list])  # fmt: skip
+    fast = "moving" in models and method != "newmark"
+    if fast:  # every train at once: the compiled loop releases the GIL
+        m = models.index("moving")
+        start = time.perf_counter()
+        with ThreadPoolExecutor(_workers(threads, len(train_list))) as pool:
+            results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], speeds, dt, free_time),
+                                    train_list))  # fmt: skip
+        for t, result in enumerate(results):
+            for key, values in result.items():
+                data[key][m, t] = values
+        say(
+            f"moving load (fast path): {len(train_list)} train(s) x {speeds.size} speeds in "
+            f"{time.perf_counter() - start:.2f} s"
+        )
+    for t, (label, train) in enumerate(train_list):
+        for m, model in enumerate(models):
+            if model == "moving" and fast:
+                continue
+            if model != "moving" and not isinstance(train, Train):
+                say(f"{label}: no vehicle data, model {model} skipped (NaN)")
+                continue
+            start = time.perf_counter()
+            tick = _ticker(say, f"{label} model {model}", speeds.size)
+            result = newmark_sweep(deck, train, speeds, model, dt, free_time, tick, threads)
+            for key, values in result.items():
+                data[key][m, t] = values
+            say(f"{label} {model}: {speeds.size} speeds in {time.perf_counter() - start:.2f} s")
+    return _dataset(deck, models, [label for label, _ in train_list], speeds, data, u_static,
+                    dict(dt=dt, free_time=free_time, method=method))  # fmt: skip
+
+
+def _models(models: str | Sequence[str]) -> list[str]:
+    out = [m.strip() for m in models.split(",")] if isinstance(models, str) else list(models)
+    bad = [m for m in out if m not in MODELS]
+    if not out or bad:
+        raise InputError(f"unknown load model '{(bad or [''])[0]}' (accepted: {', '.join(MODELS)})")
+    return list(dict.fromkeys(out))
+
+
+def _trains(trains) -> list[tuple[str, Train | AxleTrain]]:
+    items = names(trains) if isinstance(trains, str) else list(trains)
+    out = []
+    for item in items:
+        if isinstance(item, Train | AxleTrain):
+            out.append((item.name, item))
+        else:
+            label = str(item)
+            out.append((Path(label).stem if Path(label).suffix else label, load_train(label)))
+    labels = [label for label, _ in out]
+    if not out or len(set(labels)) != len(labels):
+        raise InputError(f"trains: give each train once (got {', '.join(labels) or 'none'})")
+    return out
+
+
+def _ticker(say: Callable[[str], None], label: str, total: int) -> Callable[[int], None]:
+    """Progress every tenth of a long Newmark sweep."""
+    every = max(1, total // 10)
+
+    def tick(done: int) -> None:
+        if total >= 20 and (done % every == 0 or done == total):
+            say(f"{label}: {done}/{total} speeds")
+
+    return tick
+
+
+def _dataset(deck, models, train_names, speeds, data, u_static, settings) -> xr.Dataset:
+    import xarray as xr
+
+    from trainbridge.version import __version__
+
+    dims = ("model", "train", "speed_kmh")
+    with np.errstate(invalid="ignore"):
+        data["daf_u"] = data["u_max"] / u_static[None, :, None]
+        data["phi_dyn"] = data["daf_u"] - 1.0
+    variables = {}
+    for name, (units, long_name, down) in VARIABLES.items():
+        attrs = {"units": units, "long_name": long_name}
+        if down:
+            attrs["positive"] = "down"
+        variables[name] = (dims, data[name], attrs)
+    variables["u_static"] = ("train", u_static, {"units": "m", "positive": "down",
+                             "long_name": "maximum static displacement at the first output "
+                             "point"})  # fmt: skip
+    for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
+        values = data[key]
+        has = np.isfinite(values).any(axis=2)
+        idx = np.argmax(np.where(np.isfinite(values), values, -np.inf), axis=2)
+        attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}
+        variables[name] = (("model", "train"), np.where(has, speeds[idx], np.nan), attrs)
+    basis, bridge = deck.basis, deck.bridge
+    ds = xr.Dataset(
+        variables,
+        coords={
+            "model": ("model", np.array(models), {"long_name": "load model"}),
+            "train": ("train", np.array(train_names), {"long_name": "train"}),
+            "speed_kmh": ("speed_kmh", speeds, {"units": "km h-1", "long_name": "train speed"}),
+            "mode": ("mode", np.arange(1, basis.n_modes + 1), {"long_name": "mode number"}),
+        },
+        attrs={
+            "Conventions": "CF-1.10",
+            "title": f"Speed envelope: {', '.join(train_names)} over {bridge.name}",
+            "source": f"trainbridge {__version__}",
+            "bridge": bridge.describe(),
+            "cutoff_frequency_hz": deck.cutoff,
+            "output_point_m": float(bridge.outputs[0]),
+            "n_modes": basis.n_modes,
+            **settings,
+        },
+    )
+    ds["mode_frequency"] = ("mode", basis.frequencies, {"units": "Hz",
+                            "long_name": "natural frequency"})  # fmt: skip
+    ds["mode_damping_ratio"] = ("mode", basis.zeta, {"units": "1",
+                                "long_name": "modal damping ratio"})  # fmt: skip
+    return ds
+
+
+def summary_table(ds: xr.Dataset) -> str:
+    """The envelope's maxima per (model, train), as a plain-text table."""
+    rows = [f"{'model':7} {'train':14} {'a_deck_max':>11} {'at km/h':>8} {'a_max':>8} "
+            f"{'u_max mm':>9} {'daf_u':>7} {'at km/h':>8} {'car body':>9}"]  # fmt: skip
+    for model in ds.model.values:
+        for train in ds.train.values:
+            sel = ds.sel(model=model, train=train)
+            if not np.isfinite(sel.a_deck_max).any():
+                continue
+            rows.append(
+                f"{model!s:7} {train!s:14} {float(sel.a_deck_max.max()):11.3f} "
+                f"{float(sel.governing_speed_kmh):8.0f} {float(sel.a_max.max()):8.3f} "
+                f"{1e3 * float(sel.u_max.max()):9.3f} {float(sel.daf_u.max()):7.3f} "
+                f"{float(sel.governing_speed_u_kmh):8.0f} "
+                f"{float(np.nanmax(sel.car_body_acc_max)) if np.isfinite(sel.car_body_acc_max).any() else float('nan'):9.3f}"  # noqa: E501
+            )
+    return "\n".join(rows)
+
+
+def _stderr(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)

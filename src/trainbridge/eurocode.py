@@ -1,0 +1,165 @@
+"""EN 1991-2 and EN 1990 rules of the dynamic check of a railway bridge (SI units).
+
+- EN 1991-2 6.4.4 and Table 6.2: the determinant length L_Phi; 6.4.5.2: the dynamic factors
+  Phi2 (carefully maintained track) and Phi3 (standard maintenance);
+- EN 1991-2 6.3.2: Load Model 71, four 250 kN axles 1.6 m apart and 80 kN/m beyond 0.8 m on
+  both sides, where it acts unfavourably, times the classification factor alpha;
+- EN 1991-2 Annex C: phi'', the dynamic increment of track irregularities;
+- EN 1991-2 6.4.6.5(3), eqs. (6.15)/(6.16): the dynamic enhancement
+  (1 + phi'_dyn + phi''/2) (HSLM or real train) [careful maintenance; + phi'' standard],
+  against Phi x alpha x LM71;
+- EN 1990 A2.4.4.2.1(4)P: peak deck acceleration <= 3.5 m/s2 (ballasted track) or 5 m/s2
+  (direct fastening); EN 1990 A2.4.4.3, Table A2.9: car-body vertical acceleration for
+  passenger comfort, 1.0 / 1.3 / 2.0 m/s2 (very good / good / acceptable);
+- EN 1991-2 6.4.6.2(2): speeds up to 1.2 x the maximum line speed; resonance speeds
+  v = f_n D / i (EN 1991-2 6.4.6.5, Annex E: D the coach length of the HSLM train).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trainbridge.errors import InputError
+from trainbridge.modal import ModalBasis
+
+#: EN 1990 A2.4.4.2.1(4)P: peak deck acceleration limits (m s-2)
+DECK_ACCELERATION_LIMIT = {"ballasted": 3.5, "direct_fastening": 5.0}
+#: EN 1990 A2.4.4.3.1, Table A2.9: car-body vertical acceleration b_v (m s-2)
+COMFORT_LEVELS = {"very_good": 1.0, "good": 1.3, "acceptable": 2.0}
+#: EN 1991-2 Table 6.2, case 5.1: L_Phi = k x mean span of n continuous spans
+CONTINUOUS_K = {2: 1.2, 3: 1.3, 4: 1.4}
+CONTINUOUS_K_MANY = 1.5
+#: EN 1991-2 6.3.2(3): LM71
+LM71_AXLE_LOAD = 250e3  # N
+LM71_AXLE_SPACING = 1.6  # m
+LM71_UDL = 80e3  # N/m
+LM71_UDL_GAP = 0.8  # m between the outer axles and the distributed load
+#: EN 1991-2 6.4.6.2(2): the maximum design speed is 1.2 x the maximum line speed
+SPEED_FACTOR = 1.2
+#: EN 1991-2 6.4.6.3.1: the check starts at 40 m/s
+LOWEST_SPEED = 40.0  # m/s
+MAINTENANCE = ("careful", "standard")
+
+
+def determinant_length(spans: tuple[float, ...] | list[float]) -> float:
+    """L_Phi (m), EN 1991-2 Table 6.2: the span of a simply supported deck; for n continuous
+    spans k x the mean span (k = 1.2, 1.3, 1.4, 1.5 for n = 2, 3, 4, >= 5), at least the
+    largest span."""
+    spans = [float(s) for s in spans]
+    if not spans or min(spans) <= 0:
+        raise InputError("determinant length: spans must be lengths > 0 (m)")
+    if len(spans) == 1:
+        return spans[0]
+    k = CONTINUOUS_K.get(len(spans), CONTINUOUS_K_MANY)
+    return max(k * sum(spans) / len(spans), max(spans))
+
+
+def phi2(l_phi: float) -> float:
+    """EN 1991-2 6.4.5.2(2), eq. (6.4), carefully maintained track: 1.44 / (sqrt(L_Phi) - 0.2)
+    + 0.82, within [1.00, 1.67]."""
+    return min(1.67, max(1.0, 1.44 / (math.sqrt(l_phi) - 0.2) + 0.82))
+
+
+def phi3(l_phi: float) -> float:
+    """EN 1991-2 6.4.5.2(2), eq. (6.5), standard maintenance: 2.16 / (sqrt(L_Phi) - 0.2)
+    + 0.73, within [1.00, 2.00]."""
+    return min(2.0, max(1.0, 2.16 / (math.sqrt(l_phi) - 0.2) + 0.73))
+
+
+def dynamic_factor(l_phi: float, maintenance: str = "careful") -> float:
+    """Phi2 (careful) or Phi3 (standard)."""
+    _maintenance(maintenance)
+    return phi2(l_phi) if maintenance == "careful" else phi3(l_phi)
+
+
+def phi_irregularity(l_phi: float, n0: float, speed: float) -> float:
+    """phi'' of EN 1991-2 Annex C, eq. (C.4): (a / 100) [56 exp(-(L_Phi/10)^2)
+    + 50 (n0 L_Phi / 80 - 1) exp(-(L_Phi/20)^2)], >= 0, a = v / 22 for v <= 22 m/s else 1;
+    n0 the first natural frequency (Hz), speed v in m/s."""
+    a = min(1.0, speed / 22.0)
+    first = 56.0 * math.exp(-((l_phi / 10.0) ** 2))
+    second = 50.0 * (n0 * l_phi / 80.0 - 1.0) * math.exp(-((l_phi / 20.0) ** 2))
+    value = (a / 100.0) * (first + second)
+    return max(0.0, value)
+
+
+def enhancement_factor(phi_dyn: float, phi_pp: float, maintenance: str = "careful") -> float:
+    """EN 1991-2 6.4.6.5(3): 1 + phi'_dyn + phi''/2 (eq. 6.15, careful maintenance) or
+    1 + phi'_dyn + phi'' (eq. 6.16, standard)."""
+    _maintenance(maintenance)
+    return 1.0 + phi_dyn + (0.5 * phi_pp if maintenance == "careful" else phi_pp)
+
+
+def static_influence(basis: ModalBasis, x: float, s: np.ndarray) -> np.ndarray:
+    """Static deflection at x (m per N) of a unit load at positions s, from the modes:
+    sum_n phi_n(x) phi_n(s) / omega_n^2 (converges as 1/n^4 for a deflection)."""
+    weights = basis.phi(np.array(x)) / basis.omega**2
+    return basis.phi(np.asarray(s, dtype=float)) @ weights
+
+
+def lm71_static_deflection(
+    basis: ModalBasis, x: float, alpha: float = 1.0, step: float = 0.01
+) -> float:
+    """Largest static deflection at x (m, downward) under LM71 x alpha (EN 1991-2 6.3.2):
+    the four axles placed where they deflect x most (searched on a `step` m grid), the
+    80 kN/m wherever the influence line is positive outside [first axle - 0.8 m, last axle +
+    0.8 m] (where it acts unfavourably)."""
+    grid = np.arange(0.0, basis.length + 0.5 * step, step)
+    eta = static_influence(basis, x, grid)
+    positive = np.where(eta > 0, eta, 0.0)
+    # cumulative trapezoid of the positive influence: the distributed load's share
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (positive[1:] + positive[:-1]) * step)])
+    span = 3 * LM71_AXLE_SPACING
+    firsts = np.arange(-span, basis.length + 0.5 * step, step)
+    axles = firsts[:, None] + LM71_AXLE_SPACING * np.arange(4)[None, :]
+    axle_eta = np.interp(axles, grid, eta, left=0.0, right=0.0).sum(axis=1)
+    lo = np.interp(firsts - LM71_UDL_GAP, grid, cum, left=0.0, right=cum[-1])
+    hi = np.interp(firsts + span + LM71_UDL_GAP, grid, cum, left=0.0, right=cum[-1])
+    total = LM71_AXLE_LOAD * axle_eta + LM71_UDL * (cum[-1] - (hi - lo))
+    return float(alpha * total.max())
+
+
+def resonance_speeds(frequencies: np.ndarray, length: float, orders: int = 4) -> np.ndarray:
+    """Predicted resonance speeds v = f_n D / i (m/s), EN 1991-2 6.4.6.5, for every
+    frequency f_n (Hz) and i = 1 .. orders; D the regular spacing of the axle groups (m)."""
+    f = np.asarray(frequencies, dtype=float)[:, None]
+    return np.unique((f * length / np.arange(1, orders + 1)[None, :]).reshape(-1))
+
+
+def design_speeds(
+    line_speed_kmh: float,
+    resonances: np.ndarray | None = None,
+    step: float = 5.0,
+    fine_step: float = 1.0,
+    band: float = 0.05,
+) -> np.ndarray:
+    """Speeds (km/h) of a check: from 40 m/s to 1.2 x the maximum line speed every `step`
+    km/h, and every `fine_step` within +-band of each resonance speed (m/s) in that range."""
+    low, high = 3.6 * LOWEST_SPEED, SPEED_FACTOR * line_speed_kmh
+    if not (math.isfinite(line_speed_kmh) and high > low):
+        raise InputError(f"'line_speed_kmh' must be above {low / SPEED_FACTOR:g} km/h (the "
+                         f"check runs from 40 m/s to 1.2 x the line speed), got "
+                         f"{line_speed_kmh!r}")  # fmt: skip
+    speeds = [np.arange(low, high + 1e-9, step), [high]]
+    for v in 3.6 * np.asarray(resonances if resonances is not None else [], dtype=float):
+        a, b = max(low, v * (1 - band)), min(high, v * (1 + band))
+        if a < b:
+            speeds.append(np.arange(math.floor(a), math.ceil(b) + 1e-9, fine_step))
+    out = np.unique(np.round(np.concatenate(speeds), 6))
+    return out[(out >= low - 1e-9) & (out <= high + 1e-9)]
+
+
+def comfort_level(acceleration: float) -> str:
+    """The EN 1990 Table A2.9 level a car-body acceleration (m s-2) reaches."""
+    for name, limit in COMFORT_LEVELS.items():
+        if acceleration <= limit:
+            return name.replace("_", " ")
+    return "below acceptable"
+
+
+def _maintenance(value: str) -> None:
+    if value not in MAINTENANCE:
+        raise InputError(f"'track_maintenance' must be one of {', '.join(MAINTENANCE)}, "
+                         f"got {value!r}")  # fmt: skip

@@ -1,0 +1,64 @@
+# Eurocode dynamic checks: one envelope job per (check, mass variant, train) with the speed
+# sweep inside it, then the pass/fail summary, the governing passage and the figures.
+
+
+rule check_envelope:
+    input:
+        unpack(check_inputs),
+    output:
+        "results/checks/{check}/envelopes/{variant}/{train}.nc",
+    log:
+        "results/logs/checks/{check}/{variant}/{train}.log",
+    wildcard_constraints:
+        variant="lower|upper|nominal",
+    params:
+        code_version=CODE_VERSION,
+    shell:
+        "python -m trainbridge check {input.check} --variant {wildcards.variant}"
+        " --train {wildcards.train} --out {output} > {log} 2>&1"
+
+
+rule check_summary:
+    input:
+        unpack(check_inputs),
+        envelopes=check_envelopes,
+    output:
+        csv="results/checks/{check}/summary.csv",
+        md=report(
+            "results/checks/{check}/summary.md",
+            caption="../report/check.rst",
+            category="Checks",
+            subcategory="{check}",
+        ),
+        governing="results/checks/{check}/governing.nc",
+    log:
+        "results/logs/checks/{check}/summary.log",
+    params:
+        code_version=CODE_VERSION,
+    script:
+        "../scripts/checks.py"
+
+
+rule check_figure:
+    input:
+        summary="results/checks/{check}/summary.csv",
+        governing="results/checks/{check}/governing.nc",
+        envelopes=check_envelopes,
+        style="workflow/scripts/figures.py",  # the shared plotting helpers
+    output:
+        pdf="results/checks/{check}/figures/{kind}.pdf",
+        png=report(
+            "results/checks/{check}/figures/{kind}.png",
+            caption="../report/check_figure.rst",
+            category="Checks",
+            subcategory="{check}",
+            labels={"check": "{check}", "figure": "{kind}"},
+        ),
+    log:
+        "results/logs/checks/{check}/figure_{kind}.log",
+    wildcard_constraints:
+        kind="|".join(CHECK_FIGURES),
+    params:
+        check=lambda w: CHECKS[w.check].path,
+    script:
+        "../scripts/check_figures.py"

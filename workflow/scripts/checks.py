@@ -1,0 +1,34 @@
+"""Snakemake `script:` job (rule check_summary): the pass/fail table of one check and the
+time history of the passage that governs its first criterion (the deck acceleration)."""
+
+import sys
+from pathlib import Path
+
+from trainbridge import checks
+from trainbridge.io import open_result, write_netcdf
+
+
+def main(inputs, output, check_file: str, code_version: str) -> None:
+    check = checks.load_check(check_file)
+    envelopes = {}
+    for path in inputs.envelopes:
+        variant, train = Path(path).parent.name, Path(path).stem
+        with open_result(path) as ds:
+            envelopes[(variant, train)] = ds.load()
+    rows = checks.summary(check, envelopes)
+    checks.write_summary(check, rows, Path(output.csv).parent)
+    governing = checks.governing_passage(check, rows[0])
+    governing.attrs["code_version"] = code_version
+    write_netcdf(governing, output.governing)
+    for r in rows:
+        print(
+            f"{r['verdict']:4} {r['criterion']}: {r['value']:.4g} / {r['limit']:.4g} "
+            f"{r['unit']} ({r['train']}, {r['speed_kmh']:g} km/h, mass {r['variant']})"
+        )
+
+
+if __name__ == "__main__" and "snakemake" in globals():
+    with open(snakemake.log[0], "w") as log:  # noqa: F821
+        sys.stdout = sys.stderr = log
+        smk = snakemake  # noqa: F821
+        main(smk.input, smk.output, smk.input.check, smk.params.code_version)
