@@ -96,3 +96,16 @@ def test_the_checker_finds_errors(tmp_path):
         x[:] = [0.0, 1.0, 2.0]
     errors, _ = cf_errors(path, tmp_path)
     assert any("_FillValue" in e for e in errors), errors
+
+
+def test_envelope_and_check_files_pass_the_cf_checker(tmp_path, capsys):
+    env = tmp_path / "envelope.nc"
+    assert main(["envelope", "--train", "hslm-a1,etr500y", "--model", "moving,c",
+                 "--speed-kmh", "250:260:10", "--out", str(env)]) == 0  # fmt: skip
+    job = tmp_path / "job.nc"
+    assert main(["check", "config/test/checks/tiny.yaml", "--variant", "lower", "--train",
+                 "etr500y", "--out", str(job)]) == 0  # fmt: skip
+    capsys.readouterr()
+    for path in (env, job):
+        errors, _ = cf_errors(path, tmp_path)
+        assert errors == [], (path.name, errors)

@@ -57,6 +57,12 @@ def _all_outputs(root: Path) -> list[Path]:
     out += [root / f"results/studies/{s}.nc" for s in studies]
     out += [root / f"results/tables/{s}.csv" for s in studies]
     out += [root / f"results/tables/{t}" for t in ("table1.csv", "table1.md", "claims.md")]
+    check = root / "results/checks/tiny"
+    out += [check / f for f in ("summary.csv", "summary.md", "governing.nc")]
+    out += [check / f"figures/{k}.{e}" for k in ("acceleration", "phi_dyn", "governing",
+                                                   "car_body") for e in ("pdf", "png")]  # fmt: skip
+    out += [check / f"envelopes/{v}/{t}.nc" for v in ("lower", "upper")
+            for t in ("hslm-a1", "etr500y")]  # fmt: skip
     return out
 
 
@@ -83,6 +89,24 @@ def test_point_and_study_schema(done):
         with xr.open_dataset(done / "results/points/a1_ei0.5_z0.02.nc") as pt:
             assert float(st.daf_u.sel(model="c", ei_factor=0.5, alpha=1.0)) == float(
                 pt.daf_u.sel(model="c"))  # fmt: skip
+
+
+def test_check_summary_is_a_pass_fail_table_from_its_envelopes(done):
+    from trainbridge.checks import read_summary
+
+    rows = read_summary(done / "results/checks/tiny/summary.csv")
+    assert [r["verdict"] for r in rows] == ["PASS", "INFO", "PASS", "PASS"]
+    deck = rows[0]
+    worst = 0.0
+    for path in (done / "results/checks/tiny/envelopes").glob("*/*.nc"):
+        with xr.open_dataset(path) as ds:
+            assert ds.attrs["check"] == "tiny" and ds.a_deck_max.attrs["units"] == "m s-2"
+            worst = max(worst, float(ds.a_deck_max.sel(model="moving").max()))
+    assert deck["value"] == pytest.approx(worst, rel=1e-6) and deck["limit"] == 3.5
+    with xr.open_dataset(done / "results/checks/tiny/governing.nc") as gov:
+        assert float(gov.a_deck_max) == pytest.approx(deck["value"], rel=1e-3)
+        assert float(gov.speed) * 3.6 == pytest.approx(deck["speed_kmh"])
+    assert "| peak deck acceleration" in (done / "results/checks/tiny/summary.md").read_text()
 
 
 def test_claims_confront_the_paper(done):
@@ -214,6 +238,7 @@ def test_report_shows_every_figure_with_caption(done):
     smk(done, "--report", "results/report.html", timeout=900)
     html = (done / "results/report.html").read_text(errors="replace")
     assert html.count("fig03_daf_alpha") >= 1 and "figS1_pivot_sensitivity" in html
+    assert "Eurocode dynamic check tiny" in html
     assert "dimensionless mass parameter gamma" in html
 
 

@@ -72,21 +72,20 @@ def parse_speeds(text: str) -> np.ndarray:
     """'START:STOP:STEP' (km/h, stop included) or a comma list of speeds -> speeds (km/h)."""
     where = f"speed range '{text}'"
     try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not all(math.isfinite(p) for p in parts) or step <= 0 or start <= 0:
-                raise InputError(f"{where}: START and STEP must be > 0 km/h (START:STOP:STEP)")
-            if stop < start:
-                raise InputError(f"{where} is empty: STOP is below START (START:STOP:STEP)")
-            n = math.floor((stop - start) / step + 1e-9)
-            return np.round(start + step * np.arange(n + 1), 9)
-        speeds = np.array([float(p) for p in text.split(",")])
+        parts = [float(p) for p in text.split(":" if ":" in text else ",")]
     except ValueError:
         raise InputError(f"{where}: expected START:STOP:STEP or a comma list, in km/h") from None
-    return check_speeds(speeds, where)
+    if ":" not in text:
+        return check_speeds(parts, where)
+    if len(parts) != 3:
+        raise InputError(f"{where}: expected START:STOP:STEP (three numbers, km/h)")
+    start, stop, step = parts
+    if not all(math.isfinite(p) for p in parts) or step <= 0 or start <= 0:
+        raise InputError(f"{where}: START and STEP must be > 0 km/h (START:STOP:STEP)")
+    if stop < start:
+        raise InputError(f"{where} is empty: STOP is below START (START:STOP:STEP)")
+    n = math.floor((stop - start) / step + 1e-9)
+    return np.round(start + step * np.arange(n + 1), 9)
 
 
 def check_speeds(speeds: Sequence[float] | np.ndarray, where: str = "speeds") -> np.ndarray:

@@ -1,0 +1,147 @@
+"""EN 1991-2 / EN 1990 rules against hand calculations; check files and their summary."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from trainbridge import checks, eurocode
+from trainbridge.bridge import Bridge, load_bridge
+from trainbridge.cli import main
+
+
+@pytest.mark.parametrize(("span", "phi2", "phi3"), [
+    (10.0, 1.44 / (math.sqrt(10) - 0.2) + 0.82, 2.16 / (math.sqrt(10) - 0.2) + 0.73),  # 1.306, 1.459
+    (34.0, 1.0757, 1.1136),
+    (3.0, 1.67, 2.0),      # both clamped at their upper bounds
+    (200.0, 1.0, 1.0),     # and lower bounds
+])  # fmt: skip
+def test_dynamic_factors_against_hand_values(span, phi2, phi3):
+    assert eurocode.phi2(span) == pytest.approx(phi2, abs=1e-4)
+    assert eurocode.phi3(span) == pytest.approx(phi3, abs=1e-4)
+
+
+def test_phi_irregularity_annex_c_hand_values():
+    # L = 10 m, n0 = 8 Hz: the second term vanishes (n0 L / 80 = 1): 0.56 e^-1
+    assert eurocode.phi_irregularity(10.0, 8.0, 50.0) == pytest.approx(0.56 * math.exp(-1))
+    # L = 34 m, n0 = 4 Hz: 0.56 e^-11.56 + 0.5 (1.7 - 1) e^-2.89 = 5.3e-6 + 0.019452
+    assert eurocode.phi_irregularity(34.0, 4.0, 50.0) == pytest.approx(0.019457, abs=1e-6)
+    # a = v / 22 below 22 m/s; never negative
+    assert eurocode.phi_irregularity(10.0, 8.0, 11.0) == pytest.approx(0.28 * math.exp(-1))
+    assert eurocode.phi_irregularity(40.0, 0.5, 50.0) == 0.0
+
+
+@pytest.mark.parametrize(("spans", "l_phi"), [
+    ((34.0,), 34.0), ((20.0, 20.0), 24.0), ((10.0, 30.0), 30.0), ((20.0,) * 3, 26.0),
+    ((20.0,) * 6, 30.0),
+])  # fmt: skip
+def test_determinant_length_table_6_2(spans, l_phi):
+    assert eurocode.determinant_length(spans) == pytest.approx(l_phi)
+
+
+@pytest.mark.parametrize("span", [10.0, 34.0])
+def test_lm71_mid_span_deflection_against_beam_theory(span):
+    """Four 250 kN axles centred, 80 kN/m from each support to 0.8 m of the outer axles:
+    delta = sum P a (3 L^2 - 4 a^2) / (48 EI) + 2 q (3 L^2 c^2 / 2 - c^4) / (48 EI)."""
+    ei = 1e10
+    bridge = Bridge(length=span, mass_per_length=1e4, bending_stiffness=ei)
+    axles = span / 2 + np.array([-2.4, -0.8, 0.8, 2.4])
+    a = np.minimum(axles, span - axles)
+    point = np.sum(250e3 * a * (3 * span**2 - 4 * a**2)) / (48 * ei)
+    c = max(0.0, span / 2 - 3.2)
+    udl = 2 * 80e3 * (1.5 * span**2 * c**2 - c**4) / (48 * ei)
+    got = eurocode.lm71_static_deflection(bridge.basis(40), span / 2, step=0.005)
+    assert got == pytest.approx(point + udl, rel=2e-4)
+    assert eurocode.lm71_static_deflection(bridge.basis(40), span / 2, alpha=1.33,
+                                           step=0.005) == pytest.approx(1.33 * got)  # fmt: skip
+
+
+def test_lm71_on_a_continuous_deck_loads_only_where_it_deflects():
+    """On 2 x 20 m, the UDL on span 2 lifts mid-span 1: leaving it off is what acts
+    unfavourably, so the value exceeds the deflection of the fully loaded deck."""
+    bridge = load_bridge("config/bridges/two_span_2x20.yaml")
+    basis = bridge.basis(20)
+    grid = np.linspace(0, 40, 4001)
+    eta = eurocode.static_influence(basis, 10.0, grid)
+    assert eta[(grid > 21) & (grid < 39)].max() < 0 < eta[(grid > 1) & (grid < 19)].min()
+    full = 80e3 * np.trapezoid(eta, grid)
+    assert eurocode.lm71_static_deflection(basis, 10.0) > full
+
+
+def test_mass_factor_keeps_static_and_scales_frequencies():
+    for path in ("config/bridges/liu2009.yaml", "config/bridges/two_span_2x20.yaml",
+                 "config/bridges/modes_example.yaml"):  # fmt: skip
+        bridge = load_bridge(path)
+        heavy = bridge.with_mass_factor(1.21)
+        np.testing.assert_allclose(heavy.frequencies(3), bridge.frequencies(3) / 1.1, rtol=1e-7)
+        n = min(3, int(min(10, bridge.max_modes)))
+        s1 = eurocode.static_influence(bridge.basis(n), 10.0, np.array([7.0, 12.0]))
+        s2 = eurocode.static_influence(heavy.basis(n), 10.0, np.array([7.0, 12.0]))
+        np.testing.assert_allclose(s1, s2, rtol=1e-7)
+
+
+def test_design_speeds_cover_the_range_and_refine_near_resonance():
+    speeds = eurocode.design_speeds(300.0, resonances=np.array([80.0]), step=5.0)
+    assert speeds[0] == 144.0 and speeds[-1] == 360.0
+    assert np.diff(speeds).max() <= 5.0
+    near = speeds[(speeds >= 0.95 * 288) & (speeds <= 1.05 * 288)]
+    assert np.diff(near).max() <= 1.0
+
+
+def _write(tmp_path, **edits):
+    data = yaml.safe_load(Path("config/test/checks/tiny.yaml").read_text())
+    data.update(edits)
+    for key in [k for k, v in edits.items() if v is None]:
+        del data[key]
+    path = tmp_path / "check.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+@pytest.mark.parametrize(("edits", "message"), [
+    ({"track": None}, "missing field(s) track"),
+    ({"mass_factor": {"lower": 1.2, "upper": 1.0}}, "lower (1.2) is above upper (1)"),
+    ({"track": "slab"}, "'track' must be one of ballasted, direct_fastening"),
+    ({"trains": ["hslm-a12"]}, "known: etr500y, hslm-a1"),
+    ({"line_speed_kmh": 100}, "'line_speed_kmh' must be a speed in (120, 1000]"),
+    ({"vehicle_model": "d"}, "'vehicle_model' must be one of a, b, c"),
+    ({"speed": 3}, "unknown field(s) speed"),
+])  # fmt: skip
+def test_bad_check_files_are_one_clear_line(tmp_path, capsys, edits, message):
+    path = _write(tmp_path, **edits)
+    assert main(["check", path, "--out-dir", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_check_summary_rows_follow_from_the_envelopes(tmp_path):
+    check = checks.load_check(_write(tmp_path))
+    envelopes = {(v, t): checks.envelope_job(check, v, t) for v in check.variants
+                 for t in check.train_labels}  # fmt: skip
+    rows = checks.summary(check, envelopes)
+    assert [r["clause"] for r in rows] == ["EN 1990 A2.4.4.2.1(4)P",
+                                           "EN 1990 A2.4.4.2.1(4)P (information)",
+                                           "EN 1991-2 6.4.6.5(3)",
+                                           "EN 1990 A2.4.4.3, Table A2.9"]  # fmt: skip
+    deck = rows[0]
+    worst = max(float(ds.a_deck_max.sel(model="moving").max()) for ds in envelopes.values())
+    assert deck["value"] == worst and deck["limit"] == 3.5
+    assert deck["margin"] == pytest.approx(1 - worst / 3.5)
+    assert deck["verdict"] == ("PASS" if worst <= 3.5 else "FAIL")
+    ds = envelopes[(deck["variant"], deck["train"])]
+    assert float(ds.a_deck_max.sel(model="moving", speed_kmh=deck["speed_kmh"]).squeeze()) == worst
+    # the lower mass gives the higher frequency, the upper the same static deflection
+    lo, hi = envelopes[("lower", "etr500y")], envelopes[("upper", "etr500y")]
+    assert lo.attrs["f1_hz"] == pytest.approx(hi.attrs["f1_hz"] * math.sqrt(1.1 / 0.9))
+    assert float(lo.u_static_full[0]) == pytest.approx(float(hi.u_static_full[0]), rel=1e-7)
+    enh = rows[2]
+    assert enh["limit"] == pytest.approx(lo.attrs["dynamic_factor"] * lo.attrs["lm71_u_static_m"])
+    comfort = rows[3]
+    assert comfort["speed_kmh"] <= check.line_speed_kmh and comfort["limit"] == 1.0
+    md = checks.summary_markdown(check, rows, check.base_bridge())
+    assert "| criterion | clause | value | limit | margin | verdict | governing |" in md
+    csv = checks.summary_csv(rows)
+    assert csv.splitlines()[0].startswith("criterion,clause,value,limit,unit,margin,verdict")
