@@ -13,7 +13,7 @@ from trainbridge.cli import main
 
 
 @pytest.mark.parametrize(("span", "phi2", "phi3"), [
-    (10.0, 1.44 / (math.sqrt(10) - 0.2) + 0.82, 2.16 / (math.sqrt(10) - 0.2) + 0.73),  # 1.306, 1.459
+    (10.0, 1.3061, 1.4592),  # 1.44 / (sqrt(10) - 0.2) + 0.82, 2.16 / (...) + 0.73
     (34.0, 1.0757, 1.1136),
     (3.0, 1.67, 2.0),      # both clamped at their upper bounds
     (200.0, 1.0, 1.0),     # and lower bounds

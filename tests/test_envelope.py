@@ -9,8 +9,8 @@ from trainbridge.bridge import Bridge, load_bridge
 from trainbridge.catalogue import SETS, hslm_a
 from trainbridge.cli import main
 from trainbridge.envelope import (
-    Deck,
     LOAD_TABLE_STEP,
+    Deck,
     modal_load_table,
     parse_speeds,
     speed_envelope,
