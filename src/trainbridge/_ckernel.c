@@ -253,40 +253,52 @@ int newmark_kernel(
  * A train of constant loads over a linear modal bridge: each mode is an independent
  * oscillator q'' + 2 zeta w q' + w^2 q = G(x), with G(x) = sum_w P_w phi(x - o_w) the modal
  * load as a function of the front axle's position x, tabulated once per train on the grid
- * x_j = j dx (g_table, (n_x, n)); the speed only sets where x = v k dt is sampled. Per speed:
- * Newmark (beta, gam) over n_steps[s] + n_tail steps (the tail is free vibration, so that
- * the filter sees no edge), the accelerations filtered forward and backward by the
- * second-order sections `sos` (n_sec x 6, zero phase), then the maxima over steps 0..n_steps:
- * u_max (downward), a_max (|filtered a| at the output point), a_deck (|filtered a| on the
- * grid phi_grid (n_g, n); grid points are visited only where the bound grid_bound * |a| can
- * beat the maximum so far, which keeps the result exact). scratch: (n_steps + n_tail + 1) x n.
+ * x_j = j dx (g_table, (n_x, n)); the speed only sets where x = v k dt is sampled.
+ *
+ * Newmark's average-acceleration rule (beta = 1/4, gamma = 1/2) is the trapezoidal rule,
+ * i.e. the bilinear map s = (2 / dt)(z - 1)/(z + 1) of each mode's transfer function, so
+ * from rest (f_0 = 0, as in the coupled kernel) it produces exactly the two recursions
+ *     q_k = bq (f_k + 2 f_k-1 + f_k-2) - c1 q_k-1 - c2 q_k-2,
+ *     a_k = ba (f_k - 2 f_k-1 + f_k-2) - c1 a_k-1 - c2 a_k-2,
+ * with A = 4 / dt^2, B = 4 zeta w / dt, C = w^2, D = A + B + C: bq = 1 / D, ba = A / D,
+ * c1 = 2 (C - A) / D, c2 = (A - B + C) / D. Same sequence as the Newmark update, far shorter
+ * dependency chains. Per speed, over n_steps[s] + n_tail steps (the tail is free vibration,
+ * so that the filter sees no edge): the accelerations filtered forward and backward by the
+ * second-order sections `sos` (n_sec x 6, zero phase), then the maxima over steps
+ * 0..n_steps: u_max (downward), a_max (|filtered a| at the output point), a_deck (|filtered
+ * a| on the grid phi_grid (n_g, n); grid points are visited only where the bound
+ * grid_bound * |a| can beat the maximum so far, which keeps the result exact).
+ * scratch: (n_steps + n_tail + 1) x n. Returns 0, or 2 if memory ran out.
  */
 int moving_sweep(
     double dt, int64_t n, const double *omega, const double *zeta, int64_t n_x, double dx,
     const double *restrict g_table, int64_t n_s, const double *speeds, const int64_t *n_steps,
     int64_t n_tail, const double *restrict phi_out, int64_t n_g, const double *restrict phi_grid,
-    double grid_bound, int64_t n_sec, const double *sos, double beta, double gam,
-    double *restrict scratch, double *u_max, double *a_max, double *a_deck) {
-    const double a0 = 1.0 / (beta * dt * dt);
-    const double a1 = gam / (beta * dt);
-    const double a2 = 1.0 / (beta * dt);
-    const double a3 = 1.0 / (2.0 * beta) - 1.0;
-    const double a4 = gam / beta - 1.0;
-    const double a5 = dt * (gam / (2.0 * beta) - 1.0);
-    double *mem = calloc(7 * (size_t)n + 1, sizeof(double));
+    double grid_bound, int64_t n_sec, const double *sos, double *restrict scratch,
+    double *u_max, double *a_max, double *a_deck) {
+    double *mem = calloc(10 * (size_t)n + 2 * (size_t)n_sec * n + 1, sizeof(double));
     if (!mem) return 2;
-    double *restrict q = mem, *restrict qd = q + n, *restrict qdd = qd + n;
-    double *restrict c_modal = qdd + n, *restrict s_inv = c_modal + n;
-    double *restrict z1 = s_inv + n, *restrict z2 = z1 + n; /* filter states */
+    double *restrict bq = mem, *restrict ba = bq + n, *restrict c1 = ba + n, *restrict c2 = c1 + n;
+    double *restrict q1 = c2 + n, *restrict q2 = q1 + n, *restrict w1 = q2 + n;
+    double *restrict w2 = w1 + n, *restrict f1 = w2 + n, *restrict f2 = f1 + n;
+    double *restrict zi = f2 + n; /* filter states, (n_sec, 2, n) */
     for (int64_t i = 0; i < n; i++) {
-        c_modal[i] = 2.0 * zeta[i] * omega[i];
-        s_inv[i] = 1.0 / (omega[i] * omega[i] + a0 + a1 * c_modal[i]);
+        double a = 4.0 / (dt * dt), b = 4.0 * zeta[i] * omega[i] / dt, c = omega[i] * omega[i];
+        double d = a + b + c;
+        bq[i] = 1.0 / d;
+        ba[i] = a / d;
+        c1[i] = 2.0 * (c - a) / d;
+        c2[i] = (a - b + c) / d;
     }
     for (int64_t s = 0; s < n_s; s++) {
         const int64_t total = n_steps[s] + n_tail;
         const double step_x = speeds[s] * dt / dx;
         double u_best = 0.0;
-        for (int64_t i = 0; i < n; i++) q[i] = qd[i] = qdd[i] = scratch[i] = 0.0;
+        for (int64_t i = 0; i < n; i++) {
+            q1[i] = q2[i] = w1[i] = w2[i] = f1[i] = f2[i] = 0.0;
+            scratch[i] = 0.0;
+        }
+        for (int64_t c = 0; c < 2 * n_sec * n; c++) zi[c] = 0.0;
         for (int64_t k = 1; k <= total; k++) {
             double x = k * step_x;
             int64_t j = (int64_t)x;
@@ -294,17 +306,19 @@ int moving_sweep(
             const double *g0 = g_table + j * n, *g1 = g0 + n;
             int on = j + 1 < n_x;
             double u = 0.0;
+            double *row = scratch + k * n;
             for (int64_t i = 0; i < n; i++) {
                 double f = on ? (1.0 - frac) * g0[i] + frac * g1[i] : 0.0;
-                double pq = a0 * q[i] + a2 * qd[i] + a3 * qdd[i];
-                double pc = a1 * q[i] + a4 * qd[i] + a5 * qdd[i];
-                double q1 = (f + pq + c_modal[i] * pc) * s_inv[i];
-                double acc = a0 * (q1 - q[i]) - a2 * qd[i] - a3 * qdd[i];
-                qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc);
-                qdd[i] = acc;
-                q[i] = q1;
-                u += phi_out[i] * q1;
-                scratch[k * n + i] = acc;
+                double q = bq[i] * (f + 2.0 * f1[i] + f2[i]) - c1[i] * q1[i] - c2[i] * q2[i];
+                double a = ba[i] * (f - 2.0 * f1[i] + f2[i]) - c1[i] * w1[i] - c2[i] * w2[i];
+                f2[i] = f1[i];
+                f1[i] = f;
+                q2[i] = q1[i];
+                q1[i] = q;
+                w2[i] = w1[i];
+                w1[i] = a;
+                u += phi_out[i] * q;
+                row[i] = a;
             }
             if (k <= n_steps[s] && u > u_best) u_best = u;
         }
@@ -313,15 +327,16 @@ int moving_sweep(
         for (int pass = 0; pass < 2; pass++) {
             for (int64_t c = 0; c < n_sec; c++) {
                 const double b0 = sos[6 * c], b1 = sos[6 * c + 1], b2 = sos[6 * c + 2];
-                const double f1 = sos[6 * c + 4], f2 = sos[6 * c + 5];
+                const double e1 = sos[6 * c + 4], e2 = sos[6 * c + 5];
+                double *restrict z1 = zi, *restrict z2 = zi + n;
                 for (int64_t i = 0; i < n; i++) z1[i] = z2[i] = 0.0;
                 for (int64_t kk = 0; kk <= total; kk++) {
                     double *row = scratch + (pass == 0 ? kk : total - kk) * n;
                     for (int64_t i = 0; i < n; i++) {
                         double y = row[i];
                         double out = b0 * y + z1[i];
-                        z1[i] = b1 * y - f1 * out + z2[i];
-                        z2[i] = b2 * y - f2 * out;
+                        z1[i] = b1 * y - e1 * out + z2[i];
+                        z2[i] = b2 * y - e2 * out;
                         row[i] = out;
                     }
                 }

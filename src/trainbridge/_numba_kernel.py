@@ -219,22 +219,26 @@ def _newmark_kernel(
 
 @numba.njit(cache=True, nogil=True)
 def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out, phi_grid,
-                  grid_bound, sos, beta, gam, scratch):  # fmt: skip
-    """The moving-load speed sweep (see moving_sweep in _ckernel.c, its line-by-line twin)."""
+                  grid_bound, sos, scratch):  # fmt: skip
+    """The moving-load speed sweep (see moving_sweep in _ckernel.c, its line-by-line twin:
+    Newmark's average-acceleration rule as the two bilinear-map recursions of each mode)."""
     n = omega.size
     n_x = g_table.shape[0]
     n_sec = sos.shape[0]
-    a0 = 1.0 / (beta * dt * dt)
-    a1 = gam / (beta * dt)
-    a2 = 1.0 / (beta * dt)
-    a3 = 1.0 / (2.0 * beta) - 1.0
-    a4 = gam / beta - 1.0
-    a5 = dt * (gam / (2.0 * beta) - 1.0)
-    c_modal = 2.0 * zeta * omega
-    s_inv = 1.0 / (omega * omega + a0 + a1 * c_modal)
-    q = np.zeros(n)
-    qd = np.zeros(n)
-    qdd = np.zeros(n)
+    aa = 4.0 / (dt * dt)
+    bb = 4.0 * zeta * omega / dt
+    cc = omega * omega
+    d = aa + bb + cc
+    bq = 1.0 / d
+    ba = aa / d
+    c1 = 2.0 * (cc - aa) / d
+    c2 = (aa - bb + cc) / d
+    q1 = np.zeros(n)
+    q2 = np.zeros(n)
+    w1 = np.zeros(n)
+    w2 = np.zeros(n)
+    f1 = np.zeros(n)
+    f2 = np.zeros(n)
     n_s = speeds.size
     u_max = np.zeros(n_s)
     a_max = np.zeros(n_s)
@@ -243,10 +247,9 @@ def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out
         total = n_steps[s] + n_tail
         step_x = speeds[s] * dt / dx
         u_best = 0.0
-        q[:] = 0.0
-        qd[:] = 0.0
-        qdd[:] = 0.0
-        scratch[0, :] = 0.0
+        for i in range(n):
+            q1[i] = q2[i] = w1[i] = w2[i] = f1[i] = f2[i] = 0.0
+            scratch[0, i] = 0.0
         for k in range(1, total + 1):
             x = k * step_x
             j = int(x)
@@ -256,20 +259,21 @@ def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out
                 f = 0.0
                 if j + 1 < n_x:
                     f = (1.0 - frac) * g_table[j, i] + frac * g_table[j + 1, i]
-                pq = a0 * q[i] + a2 * qd[i] + a3 * qdd[i]
-                pc = a1 * q[i] + a4 * qd[i] + a5 * qdd[i]
-                q1 = (f + pq + c_modal[i] * pc) * s_inv[i]
-                acc = a0 * (q1 - q[i]) - a2 * qd[i] - a3 * qdd[i]
-                qd[i] += dt * ((1.0 - gam) * qdd[i] + gam * acc)
-                qdd[i] = acc
-                q[i] = q1
-                u += phi_out[i] * q1
-                scratch[k, i] = acc
+                q = bq[i] * (f + 2.0 * f1[i] + f2[i]) - c1[i] * q1[i] - c2[i] * q2[i]
+                a = ba[i] * (f - 2.0 * f1[i] + f2[i]) - c1[i] * w1[i] - c2[i] * w2[i]
+                f2[i] = f1[i]
+                f1[i] = f
+                q2[i] = q1[i]
+                q1[i] = q
+                w2[i] = w1[i]
+                w1[i] = a
+                u += phi_out[i] * q
+                scratch[k, i] = a
             if k <= n_steps[s] and u > u_best:
                 u_best = u
         for rev in range(2):
             for c in range(n_sec):
-                b0, b1, b2, f1, f2 = sos[c, 0], sos[c, 1], sos[c, 2], sos[c, 4], sos[c, 5]
+                b0, b1, b2, e1, e2 = sos[c, 0], sos[c, 1], sos[c, 2], sos[c, 4], sos[c, 5]
                 z1 = np.zeros(n)
                 z2 = np.zeros(n)
                 for kk in range(total + 1):
@@ -277,8 +281,8 @@ def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out
                     for i in range(n):
                         y = scratch[k, i]
                         out = b0 * y + z1[i]
-                        z1[i] = b1 * y - f1 * out + z2[i]
-                        z2[i] = b2 * y - f2 * out
+                        z1[i] = b1 * y - e1 * out + z2[i]
+                        z2[i] = b2 * y - e2 * out
                         scratch[k, i] = out
         a_best = 0.0
         for k in range(n_steps[s] + 1):

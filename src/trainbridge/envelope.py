@@ -179,8 +179,7 @@ def moving_sweep(
     else:
         from trainbridge._numba_kernel import _moving_sweep as sweep
     u_max, a_max, a_deck = sweep(float(dt), omega, zeta, LOAD_TABLE_STEP, table, speeds, steps,
-                                 int(n_tail), phi_out, deck.phi_grid, bound, sos, 0.25, 0.5,
-                                 scratch)  # fmt: skip
+                                 int(n_tail), phi_out, deck.phi_grid, bound, sos, scratch)  # fmt: skip
     return {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck}
 
 
