@@ -14,9 +14,13 @@ Two paths give the same numbers (tested to 0.1 %; in practice ~1e-6):
   an independent oscillator driven by G_n(x) = sum_w P_w phi_n(x - o_w), the modal load as a
   function of the front axle's position x. G does not depend on the speed: it is tabulated
   once per train (`modal_load_table`), and each speed only samples it at x = v k dt. The
-  sweep runs in one compiled loop (`moving_sweep` of `_ckernel.c`, or its numba twin);
-  the low-pass is the same Butterworth magnitude, applied as second-order sections forward
-  and backward instead of in the frequency domain.
+  sweep runs in one compiled loop (`moving_sweep` of `_ckernel.c`, or its numba twin), with
+  each mode's Newmark update written as the equivalent pair of bilinear-map recursions
+  (the same sequence; see the C source); the low-pass is the same Butterworth magnitude,
+  applied as second-order sections forward and backward instead of in the frequency domain.
+  Trains run on parallel threads (the compiled loop releases the GIL).
+
+Vehicle-model sweeps run one speed per thread as well. Timings: benchmarks/bench_envelope.py.
 """
 
 from __future__ import annotations
@@ -178,8 +182,9 @@ def moving_sweep(
         from trainbridge.integrator import _moving_sweep_c as sweep
     else:
         from trainbridge._numba_kernel import _moving_sweep as sweep
-    u_max, a_max, a_deck = sweep(float(dt), omega, zeta, LOAD_TABLE_STEP, table, speeds, steps,
-                                 int(n_tail), phi_out, deck.phi_grid, bound, sos, scratch)  # fmt: skip
+    u_max, a_max, a_deck = sweep(float(dt), omega, zeta, LOAD_TABLE_STEP, table, speeds,
+                                 steps, int(n_tail), phi_out, deck.phi_grid, bound, sos,
+                                 scratch)  # fmt: skip
     return {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck}
 
 
