@@ -14,6 +14,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from trainbridge.bridge import load_bridge
 from trainbridge.cli import main
 from trainbridge.train import DEFAULT_TRAIN_FILE, VEHICLE_FIELDS
 
@@ -133,7 +134,9 @@ def test_valid_generated_fe_bridges_give_finite_results(tmp_path, capsys, spans,
         "model": "fe", "spans": spans, "mass_per_length": mass, "bending_stiffness": ei,
         "supports": supports, "damping": 0.02, "element_length": 1.0,
     })  # fmt: skip
-    _accepted(tmp_path, capsys, ["--model", "moving", "--speed-kmh", "250", "--dt", "0.002",
+    # a stiff short span needs a finer step for its filter (max(30 Hz, 1.5 f1, f3))
+    dt = min(0.002, 0.45 / load_bridge(bridge).cutoff_frequency)
+    _accepted(tmp_path, capsys, ["--model", "moving", "--speed-kmh", "250", "--dt", f"{dt:.6g}",
                                  "--free-time", "0", "--bridge", bridge])  # fmt: skip
 
 

@@ -44,6 +44,8 @@ FREQUENCY_RANGES = ("en1991-2", "liu2009")
 #: Points per span of the grid on which the deck maximum of the acceleration is sought.
 DECK_GRID_PER_SPAN = 40
 BRIDGE_MODELS = ("analytic", "fe", "modes")
+#: How many modes past the cut-off default_n_modes may add so that every output point moves.
+MODES_TO_REACH_EVERY_POINT = 50
 
 
 class BridgeBase:
@@ -112,10 +114,18 @@ class BridgeBase:
         return cut
 
     def default_n_modes(self) -> int:
-        """Every mode up to the cut-off frequency, at least three (EN 1991-2, 6.4.6.5)."""
+        """Every mode up to the cut-off frequency, at least three (EN 1991-2, 6.4.6.5), and
+        at least up to the first mode that moves each output point: a span cut off by
+        clamped supports has modes of its own, which may lie above the cut-off."""
         f_cut = self.cutoff_frequency
         n = 3
         while n < self.max_modes and float(self.frequencies(n + 1)[n]) <= f_cut * (1 + 1e-12):
+            n += 1
+        limit = min(self.max_modes, n + MODES_TO_REACH_EVERY_POINT)
+        while n < limit:
+            phi = np.abs(self._shapes_basis(n).phi(self.outputs))  # (n_out, n)
+            if np.all(phi.max(axis=1) > 1e-9 * phi.max()):
+                break
             n += 1
         return n
 
