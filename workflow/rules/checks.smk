@@ -11,6 +11,8 @@ rule check_envelope:
         "results/logs/checks/{check}/{variant}/{train}.log",
     wildcard_constraints:
         variant="lower|upper|nominal",
+    group:
+        "points"  # on a cluster, submitted together with the simulation jobs
     params:
         code_version=CODE_VERSION,
     shell:

@@ -13,7 +13,7 @@ max-status-checks-per-second: 2
 slurm-init-seconds-before-status-checks: 1
 slurm-no-account: true        # set slurm-account instead where the cluster requires one
 slurm-status-command: squeue  # works without accounting storage (MinJobAge keeps jobs)
-# group point jobs: up to 50 simulation jobs in one cluster job; the group's parallel jobs
+# group point and check-envelope jobs: up to 50 simulation jobs in one cluster job; the group's parallel jobs
 # are stacked in series to fit `cores` and `resources` (here: one 2-core, 2 GB job)
 group-components:
   - points=50
