@@ -10,6 +10,7 @@ import yaml
 from trainbridge import checks, eurocode
 from trainbridge.bridge import Bridge, load_bridge
 from trainbridge.cli import main
+from trainbridge.io import to_dataset
 
 
 @pytest.mark.parametrize(("span", "phi2", "phi3"), [
@@ -119,7 +120,7 @@ def test_bad_check_files_are_one_clear_line(tmp_path, capsys, edits, message):
 
 def test_check_summary_rows_follow_from_the_envelopes(tmp_path):
     check = checks.load_check(_write(tmp_path))
-    envelopes = {(v, t): checks.envelope_job(check, v, t) for v in check.variants
+    envelopes = {(v, t): to_dataset(checks.envelope_job(check, v, t)) for v in check.variants
                  for t in check.train_labels}  # fmt: skip
     rows = checks.summary(check, envelopes)
     assert [r["clause"] for r in rows] == ["EN 1990 A2.4.4.2.1(4)P",

@@ -65,3 +65,16 @@ def test_spectrum_peaks_at_bridge_frequency_at_resonance():
 def test_daf_definition():
     ds = simulate("moving", alpha=0.5)
     assert float(ds.daf_u) == pytest.approx(float(ds.u_mid.max()) / float(ds.u_static))
+
+
+@pytest.mark.parametrize(("cutoff", "fs"), [(30.0, 1000.0), (50.27, 1000.0), (30.0, 500.0)])
+def test_butterworth_sections_filter_as_scipy_designs_them(cutoff, fs):
+    from scipy.signal import butter, sosfilt, sosfreqz
+
+    from trainbridge.postprocess import butterworth_sos
+
+    ours, theirs = butterworth_sos(cutoff, fs), butter(4, cutoff, fs=fs, output="sos")
+    x = np.random.default_rng(1).normal(size=4000)
+    np.testing.assert_allclose(sosfilt(ours, x), sosfilt(theirs, x), atol=1e-12)
+    freq, h = sosfreqz(ours, worN=[0.0, cutoff], fs=fs)
+    np.testing.assert_allclose(np.abs(h), [1.0, 2**-0.5], rtol=1e-12)  # -3 dB at the cut-off

@@ -41,6 +41,8 @@ from trainbridge.train import Train
 if TYPE_CHECKING:
     import xarray as xr
 
+    from trainbridge.io import Record
+
 FIELDS = {
     "name", "description", "bridge", "mass_factor", "track", "line_speed_kmh", "trains",
     "damping", "vehicle_model", "classification_factor", "track_maintenance", "comfort_level",
@@ -201,35 +203,32 @@ def load_check(path: str | Path) -> Check:
 
 
 def envelope_job(check: Check, variant: str, label: str, threads: int = 1,
-                 progress=None) -> xr.Dataset:  # fmt: skip
-    """The envelope of one (mass variant, train): the moving load on the 1 km/h grid and the
-    vehicle model (if any) on its own speeds, on one speed_kmh coordinate (NaN where a model
-    did not run), with the check's statics: u_static_full (the static deflection from every
-    mode the bridge offers up to 30), the LM71 deflection and phi''."""
-    import xarray as xr
-
-    from trainbridge.envelope import speed_envelope
+                 progress=None) -> Record:  # fmt: skip
+    """The envelope of one (mass variant, train), as a Record (what a job writes): the
+    moving load on the 1 km/h grid and the vehicle model (if any) on its own speeds, on one
+    speed_kmh coordinate (NaN where a model did not run), with the check's statics:
+    u_static_full (the static deflection from every mode the bridge offers up to 30), the
+    LM71 deflection, Phi and phi'' as attributes."""
+    from trainbridge.envelope import envelope_record
 
     bridge, train = check.bridge(variant), check.train(label)
-    parts = []
-    for model in check.models(train):
-        ds = speed_envelope(bridge, [train], check.speeds(bridge, train, model), [model],
-                            threads=threads, progress=progress)  # fmt: skip
-        parts.append(ds.assign_coords(train=[label]))
-    ds = xr.concat(parts, dim="model", data_vars="minimal", coords="minimal",
-                   compat="override", join="outer")  # fmt: skip
+    models = check.models(train)
+    speeds = {m: check.speeds(bridge, train, m) for m in models}
+    record = envelope_record(bridge, [train], speeds, models, threads=threads,
+                             progress=progress)  # fmt: skip
+    record.coords["train"] = (("train",), np.array([label]), {"long_name": "train"})
     static = statics(bridge, train, check)
-    ds["u_static_full"] = ("train", [static["u_static_full"]], {"units": "m", "positive": "down",
-                           "long_name": "maximum static displacement at the first output "
-                           "point, every mode up to 30"})  # fmt: skip
-    ds.attrs.update({
+    record.data["u_static_full"] = (("train",), np.array([static["u_static_full"]]), {
+        "units": "m", "positive": "down", "long_name": "maximum static displacement at the "
+        "first output point, every mode up to 30"})  # fmt: skip
+    record.attrs.update({
         "check": check.name, "variant": variant, "mass_factor": check.mass_factor[variant],
         "f1_hz": bridge.f1, "l_phi_m": static["l_phi"], "phi_pp": static["phi_pp"],
         "dynamic_factor": static["dynamic_factor"], "lm71_u_static_m": static["lm71"],
         "track_maintenance": check.track_maintenance,
         "classification_factor": check.classification_factor,
     })  # fmt: skip
-    return ds
+    return record
 
 
 def statics(bridge: BridgeBase, train: Train | AxleTrain, check: Check) -> dict[str, float]:

@@ -150,23 +150,23 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _envelope(args: argparse.Namespace) -> None:
-    from trainbridge.envelope import _stderr, speed_envelope, summary_table
-    from trainbridge.io import write_netcdf
+    from trainbridge.envelope import _stderr, envelope_record, summary_table
+    from trainbridge.io import write_record
 
     if not args.out.endswith(".nc"):
         raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
-    ds = speed_envelope(args.bridge, args.train, args.speed_kmh, args.model, zeta=args.zeta,
-                        n_modes=args.n_modes, method=args.method, threads=args.threads,
-                        progress=_stderr)  # fmt: skip
-    write_netcdf(ds, args.out)
-    print(summary_table(ds))
+    record = envelope_record(args.bridge, args.train, args.speed_kmh, args.model,
+                             zeta=args.zeta, n_modes=args.n_modes, method=args.method,
+                             threads=args.threads, progress=_stderr)  # fmt: skip
+    write_record(record, args.out)
+    print(summary_table(record))
     print(f"-> {args.out}")
 
 
 def _check(args: argparse.Namespace) -> None:
     from trainbridge import checks
     from trainbridge.envelope import _stderr
-    from trainbridge.io import write_netcdf
+    from trainbridge.io import to_dataset, write_record
 
     check = checks.load_check(args.check)
     one = (args.variant, args.train, args.out)
@@ -176,7 +176,7 @@ def _check(args: argparse.Namespace) -> None:
         raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
     if all(one):
         check.bridge(args.variant), check.train(args.train)  # names checked before the work
-        write_netcdf(checks.envelope_job(check, args.variant, args.train, args.threads,
+        write_record(checks.envelope_job(check, args.variant, args.train, args.threads,
                                          _stderr), args.out)  # fmt: skip
         print(f"-> {args.out}")
         return
@@ -187,11 +187,9 @@ def _check(args: argparse.Namespace) -> None:
     envelopes = {}
     for variant in check.variants:
         for label in check.train_labels:
-            path = folder / "envelopes" / variant / f"{label}.nc"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            ds = checks.envelope_job(check, variant, label, args.threads, _stderr)
-            write_netcdf(ds, path)
-            envelopes[(variant, label)] = ds
+            record = checks.envelope_job(check, variant, label, args.threads, _stderr)
+            write_record(record, folder / "envelopes" / variant / f"{label}.nc")
+            envelopes[(variant, label)] = to_dataset(record)
     rows = checks.summary(check, envelopes)
     checks.write_summary(check, rows, folder)
     print((folder / "summary.md").read_text())

@@ -41,6 +41,7 @@ from trainbridge import postprocess
 from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
 from trainbridge.catalogue import AxleTrain, load_train, names
 from trainbridge.errors import InputError
+from trainbridge.io import Record
 from trainbridge.loadmodels import MODELS, assemble
 from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
 from trainbridge.train import Train
@@ -158,8 +159,6 @@ def moving_sweep(
 ) -> dict[str, np.ndarray]:
     """The fast path: u_max, a_max, a_deck_max (arrays over speeds_kmh) of `train` as moving
     loads, every speed in one compiled loop (module docstring)."""
-    from scipy.signal import butter
-
     from trainbridge.integrator import kernel_name
 
     basis = deck.basis
@@ -171,8 +170,7 @@ def moving_sweep(
     steps = np.array([passage_steps(offsets, basis.length, v, dt, free_time) for v in speeds],
                      dtype=np.int64)  # fmt: skip
     n_tail = round(max(FILTER_TAIL, 8.0 / deck.cutoff) / dt)
-    sos = np.ascontiguousarray(butter(postprocess.FILTER_ORDER, deck.cutoff, fs=1.0 / dt,
-                                      output="sos"))  # fmt: skip
+    sos = postprocess.butterworth_sos(deck.cutoff, 1.0 / dt)
     scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
     bound = float(np.sqrt((deck.phi_grid**2).sum(axis=1)).max()) * (1 + 1e-12)
     omega = np.ascontiguousarray(basis.omega, dtype=float)
@@ -247,7 +245,23 @@ def _workers(threads: int | None, jobs: int) -> int:
 def speed_envelope(
     bridge: BridgeBase | str | Path | None = None,
     trains: str | Sequence[str | Path | Train | AxleTrain] = "hslm",
-    speeds_kmh: Sequence[float] | np.ndarray | str = "140:420:1",
+    speeds_kmh: Sequence[float] | np.ndarray | str | dict[str, Sequence[float]] = "140:420:1",
+    models: str | Sequence[str] = ("moving",),
+    **options,
+) -> xr.Dataset:
+    """The speed envelope of `trains` (catalogue names, sets such as 'hslm', files or train
+    objects) over `bridge` at `speeds_kmh` (km/h; 'START:STOP:STEP', values, or a dict
+    model -> values) for `models`, as an xarray Dataset (`envelope_record` for the options).
+    """
+    from trainbridge.io import to_dataset
+
+    return to_dataset(envelope_record(bridge, trains, speeds_kmh, models, **options))
+
+
+def envelope_record(
+    bridge: BridgeBase | str | Path | None = None,
+    trains: str | Sequence[str | Path | Train | AxleTrain] = "hslm",
+    speeds_kmh: Sequence[float] | np.ndarray | str | dict[str, Sequence[float]] = "140:420:1",
     models: str | Sequence[str] = ("moving",),
     *,
     zeta: float | None = None,
@@ -257,15 +271,15 @@ def speed_envelope(
     method: str = "auto",
     threads: int | None = None,
     progress: Callable[[str], None] | None = None,
-) -> xr.Dataset:
-    """The speed envelope of `trains` (catalogue names, sets such as 'hslm', files or train
-    objects) over `bridge` at `speeds_kmh` (km/h; 'START:STOP:STEP' or values) for `models`.
+) -> Record:
+    """speed_envelope() as a plain Record (no xarray: what a workflow job writes).
 
     method: 'fast' (moving loads only), 'newmark' (one simulate per speed), or 'auto' (fast
-    for the moving load, Newmark for the vehicle models). A vehicle model of a train without
-    vehicle data (an axle-load train) is NaN. Returns a Dataset on (model, train, speed_kmh)
-    with the variables of VARIABLES, u_static (train), and the governing speeds of a_deck_max
-    and u_max per (model, train). threads: trains swept at once by the fast path (default:
+    for the moving load, Newmark for the vehicle models). With a dict of speeds, each model
+    runs at its own speeds, on the union of them (NaN elsewhere). A vehicle model of a train
+    without vehicle data (an axle-load train) is NaN. Variables on (model, train, speed_kmh):
+    those of VARIABLES; u_static (train); the governing speeds of a_deck_max and u_max per
+    (model, train). threads: trains (fast path) or speeds (Newmark) run at once (default:
     every core); progress: called with one line per finished sweep.
     """
     models = _models(models)
@@ -273,17 +287,12 @@ def speed_envelope(
         raise InputError(f"'method' must be one of {', '.join(METHODS)}, got {method!r}")
     if method == "fast" and models != ["moving"]:
         raise InputError("method 'fast' is for the moving load only (use 'auto' or 'newmark')")
-    speeds = parse_speeds(speeds_kmh) if isinstance(speeds_kmh, str) else check_speeds(speeds_kmh)
+    per_model = _speeds_per_model(speeds_kmh, models)
+    speeds = np.unique(np.concatenate(list(per_model.values())))
     base = bridge if isinstance(bridge, BridgeBase) else load_bridge(bridge or DEFAULT_BRIDGE_FILE)
     train_list = _trains(trains)
-    SimulationParameters(
-        model=models[0],
-        speed_kmh=float(speeds[0]),
-        dt=dt,
-        free_time=free_time,
-        zeta=zeta,
-        n_modes=n_modes,
-    )  # fmt: skip  (checks the inputs)
+    SimulationParameters(model=models[0], speed_kmh=float(speeds[0]), dt=dt,
+                         free_time=free_time, zeta=zeta, n_modes=n_modes)  # fmt: skip
     deck = Deck.of(base, zeta, n_modes)
     shape = (len(models), len(train_list), speeds.size)
     data = {k: np.full(shape, np.nan) for k in ("u_max", "a_max", "a_deck_max",
@@ -293,20 +302,24 @@ def speed_envelope(
                                                        np.asarray(tr.axle_loads),
                                                        float(base.outputs[0]))
                          for _, tr in train_list])  # fmt: skip
+
+    def store(m: int, t: int, model: str, result: dict[str, np.ndarray]) -> None:
+        where = np.searchsorted(speeds, per_model[model])
+        for key, values in result.items():
+            data[key][m, t, where] = values
+
     fast = "moving" in models and method != "newmark"
     if fast:  # every train at once: the compiled loop releases the GIL
-        m = models.index("moving")
         start = time.perf_counter()
+        own = per_model["moving"]
         with ThreadPoolExecutor(_workers(threads, len(train_list))) as pool:
-            results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], speeds, dt, free_time),
+            results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], own, dt, free_time),
                                     train_list))  # fmt: skip
         for t, result in enumerate(results):
-            for key, values in result.items():
-                data[key][m, t] = values
-        say(
-            f"moving load (fast path): {len(train_list)} train(s) x {speeds.size} speeds in "
-            f"{time.perf_counter() - start:.2f} s"
-        )
+            store(models.index("moving"), t, "moving", result)
+        elapsed = time.perf_counter() - start
+        say(f"moving load (fast path): {len(train_list)} train(s) x {own.size} speeds in "
+            f"{elapsed:.2f} s")  # fmt: skip
     for t, (label, train) in enumerate(train_list):
         for m, model in enumerate(models):
             if model == "moving" and fast:
@@ -315,13 +328,23 @@ def speed_envelope(
                 say(f"{label}: no vehicle data, model {model} skipped (NaN)")
                 continue
             start = time.perf_counter()
-            tick = _ticker(say, f"{label} model {model}", speeds.size)
-            result = newmark_sweep(deck, train, speeds, model, dt, free_time, tick, threads)
-            for key, values in result.items():
-                data[key][m, t] = values
-            say(f"{label} {model}: {speeds.size} speeds in {time.perf_counter() - start:.2f} s")
-    return _dataset(deck, models, [label for label, _ in train_list], speeds, data, u_static,
-                    dict(dt=dt, free_time=free_time, method=method))  # fmt: skip
+            own = per_model[model]
+            tick = _ticker(say, f"{label} model {model}", own.size)
+            store(m, t, model, newmark_sweep(deck, train, own, model, dt, free_time, tick,
+                                             threads))  # fmt: skip
+            say(f"{label} {model}: {own.size} speeds in {time.perf_counter() - start:.2f} s")
+    return _record(deck, models, [label for label, _ in train_list], speeds, data, u_static,
+                   dict(dt=dt, free_time=free_time, method=method))  # fmt: skip
+
+
+def _speeds_per_model(speeds, models: list[str]) -> dict[str, np.ndarray]:
+    if isinstance(speeds, dict):
+        missing = [m for m in models if m not in speeds]
+        if missing:
+            raise InputError(f"speeds: none given for model(s) {', '.join(missing)}")
+        return {m: check_speeds(speeds[m], f"speeds of model {m}") for m in models}
+    one = parse_speeds(speeds) if isinstance(speeds, str) else check_speeds(speeds)
+    return dict.fromkeys(models, one)
 
 
 def _models(models: str | Sequence[str]) -> list[str]:
@@ -358,13 +381,11 @@ def _ticker(say: Callable[[str], None], label: str, total: int) -> Callable[[int
     return tick
 
 
-def _dataset(deck, models, train_names, speeds, data, u_static, settings) -> xr.Dataset:
-    import xarray as xr
-
+def _record(deck, models, train_names, speeds, data, u_static, settings) -> Record:
     from trainbridge.version import __version__
 
     dims = ("model", "train", "speed_kmh")
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):
         data["daf_u"] = data["u_max"] / u_static[None, :, None]
         data["phi_dyn"] = data["daf_u"] - 1.0
     variables = {}
@@ -373,9 +394,9 @@ def _dataset(deck, models, train_names, speeds, data, u_static, settings) -> xr.
         if down:
             attrs["positive"] = "down"
         variables[name] = (dims, data[name], attrs)
-    variables["u_static"] = ("train", u_static, {"units": "m", "positive": "down",
-                             "long_name": "maximum static displacement at the first output "
-                             "point"})  # fmt: skip
+    variables["u_static"] = ("train",), u_static, {
+        "units": "m", "positive": "down",
+        "long_name": "maximum static displacement at the first output point"}  # fmt: skip
     for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
         values = data[key]
         has = np.isfinite(values).any(axis=2)
@@ -383,47 +404,50 @@ def _dataset(deck, models, train_names, speeds, data, u_static, settings) -> xr.
         attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}
         variables[name] = (("model", "train"), np.where(has, speeds[idx], np.nan), attrs)
     basis, bridge = deck.basis, deck.bridge
-    ds = xr.Dataset(
-        variables,
-        coords={
-            "model": ("model", np.array(models), {"long_name": "load model"}),
-            "train": ("train", np.array(train_names), {"long_name": "train"}),
-            "speed_kmh": ("speed_kmh", speeds, {"units": "km h-1", "long_name": "train speed"}),
-            "mode": ("mode", np.arange(1, basis.n_modes + 1), {"long_name": "mode number"}),
-        },
-        attrs={
-            "Conventions": "CF-1.10",
-            "title": f"Speed envelope: {', '.join(train_names)} over {bridge.name}",
-            "source": f"trainbridge {__version__}",
-            "bridge": bridge.describe(),
-            "cutoff_frequency_hz": deck.cutoff,
-            "output_point_m": float(bridge.outputs[0]),
-            "n_modes": basis.n_modes,
-            **settings,
-        },
-    )
-    ds["mode_frequency"] = ("mode", basis.frequencies, {"units": "Hz",
-                            "long_name": "natural frequency"})  # fmt: skip
-    ds["mode_damping_ratio"] = ("mode", basis.zeta, {"units": "1",
-                                "long_name": "modal damping ratio"})  # fmt: skip
-    return ds
+    variables["mode_frequency"] = ("mode",), basis.frequencies, {
+        "units": "Hz", "long_name": "natural frequency"}  # fmt: skip
+    variables["mode_damping_ratio"] = ("mode",), basis.zeta, {
+        "units": "1", "long_name": "modal damping ratio"}  # fmt: skip
+    coords = {
+        "model": (("model",), np.array(models), {"long_name": "load model"}),
+        "train": (("train",), np.array(train_names), {"long_name": "train"}),
+        "speed_kmh": (("speed_kmh",), speeds, {"units": "km h-1", "long_name": "train speed"}),
+        "mode": (("mode",), np.arange(1, basis.n_modes + 1), {"long_name": "mode number"}),
+    }
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": f"Speed envelope: {', '.join(train_names)} over {bridge.name}",
+        "source": f"trainbridge {__version__}",
+        "bridge": bridge.describe(),
+        "cutoff_frequency_hz": deck.cutoff,
+        "output_point_m": float(bridge.outputs[0]),
+        "n_modes": basis.n_modes,
+        **settings,
+    }
+    return Record({k: (dims, np.asarray(values), a) for k, (dims, values, a) in variables.items()},
+                  coords, attrs)  # fmt: skip
 
 
-def summary_table(ds: xr.Dataset) -> str:
+def summary_table(record: Record) -> str:
     """The envelope's maxima per (model, train), as a plain-text table."""
+    d, c = record.data, record.coords
     rows = [f"{'model':7} {'train':14} {'a_deck_max':>11} {'at km/h':>8} {'a_max':>8} "
             f"{'u_max mm':>9} {'daf_u':>7} {'at km/h':>8} {'car body':>9}"]  # fmt: skip
-    for model in ds.model.values:
-        for train in ds.train.values:
-            sel = ds.sel(model=model, train=train)
-            if not np.isfinite(sel.a_deck_max).any():
+
+    def peak(name: str, m: int, t: int) -> float:
+        values = d[name][1][m, t]
+        return float(np.nanmax(values)) if np.isfinite(values).any() else math.nan
+
+    for m, model in enumerate(c["model"][1]):
+        for t, train in enumerate(c["train"][1]):
+            if math.isnan(peak("a_deck_max", m, t)):
                 continue
             rows.append(
-                f"{model!s:7} {train!s:14} {float(sel.a_deck_max.max()):11.3f} "
-                f"{float(sel.governing_speed_kmh):8.0f} {float(sel.a_max.max()):8.3f} "
-                f"{1e3 * float(sel.u_max.max()):9.3f} {float(sel.daf_u.max()):7.3f} "
-                f"{float(sel.governing_speed_u_kmh):8.0f} "
-                f"{float(np.nanmax(sel.car_body_acc_max)) if np.isfinite(sel.car_body_acc_max).any() else float('nan'):9.3f}"  # noqa: E501
+                f"{model!s:7} {train!s:14} {peak('a_deck_max', m, t):11.3f} "
+                f"{d['governing_speed_kmh'][1][m, t]:8.0f} {peak('a_max', m, t):8.3f} "
+                f"{1e3 * peak('u_max', m, t):9.3f} {peak('daf_u', m, t):7.3f} "
+                f"{d['governing_speed_u_kmh'][1][m, t]:8.0f} "
+                f"{peak('car_body_acc_max', m, t):9.3f}"
             )
     return "\n".join(rows)
 

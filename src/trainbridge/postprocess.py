@@ -74,6 +74,22 @@ def lowpass(
     return np.fft.irfft(spec * gain, n_fft, axis=0)[:n]
 
 
+def butterworth_sos(cutoff: float, fs: float, order: int = FILTER_ORDER) -> np.ndarray:
+    """Digital Butterworth low-pass as second-order sections (n_sec x 6: b0 b1 b2 1 a1 a2),
+    by the bilinear transform with the cut-off pre-warped, unit gain at 0 Hz: what
+    scipy.signal.butter(order, cutoff, fs=fs, output='sos') designs (tested), without the
+    second it takes to import scipy.signal. `order` even."""
+    if order % 2 or not 0 < cutoff < fs / 2:
+        raise ValueError(f"need an even order and 0 < cutoff < fs/2, got {order}, {cutoff:g}")
+    warped = 2.0 * fs * np.tan(np.pi * cutoff / fs)
+    k = np.arange(1, order // 2 + 1)
+    poles = warped * np.exp(1j * np.pi * (2 * k + order - 1) / (2 * order))  # upper half
+    z = (2.0 * fs + poles) / (2.0 * fs - poles)
+    a1, a2 = -2.0 * z.real, np.abs(z) ** 2
+    gain = (1.0 + a1 + a2) / 4.0  # b = gain [1, 2, 1]: unit gain at z = 1
+    return np.stack([gain, 2 * gain, gain, np.ones_like(gain), a1, a2], axis=1)
+
+
 def daf(u_dyn: np.ndarray, u_static: float) -> float:
     """DAF_u = max u_dyn(L/2) / max u_sta(L/2) (paper section 3.1), displacements downward."""
     return float(np.max(u_dyn) / u_static)
