@@ -59,6 +59,13 @@ def draw_acceleration(check, envelopes, summary, governing, out):
     fig, axes = _new(len(models), width=6.2)
     limit = eurocode.DECK_ACCELERATION_LIMIT[check.track]
     for ax, model in zip(axes, models, strict=True):
+        if model != "moving":  # the same trains as moving loads, for comparison
+            for (variant, train), ds in envelopes.items():
+                if model in ds.model.values:
+                    y = ds.a_deck_max.sel(model="moving", train=train).values
+                    ax.plot(ds.speed_kmh.values, y, VARIANT_STYLE[variant], color="0.6",
+                            linewidth=0.8, label=f"{train}, moving load"
+                            if variant != "upper" else None)  # fmt: skip
         _curves(ax, envelopes, "a_deck_max", model)
         ax.axhline(limit, color="black", linestyle="--", linewidth=1.0,
                    label=f"limit {limit:g} m/s² ({check.track.replace('_', ' ')})")  # fmt: skip
