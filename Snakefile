@@ -24,6 +24,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/archive.smk"
 include: "workflow/rules/checks.smk"
+include: "workflow/rules/interaction.smk"
 
 
 # on a cluster, only the simulations are submitted; the rest is quick and runs here
@@ -38,6 +39,8 @@ localrules:
     checks,
     check_summary,
     check_figure,
+    aggregate_map,
+    aggregate_damping,
 
 
 rule all:
@@ -50,6 +53,8 @@ rule all:
         "results/tables/table1.md",
         "results/tables/claims.md",
         CHECK_OUTPUTS,
+        expand("results/studies/{study}.nc", study=EXTRA_STUDIES),
+        expand("results/tables/{study}.csv", study=EXTRA_STUDIES),
 
 
 # `snakemake --cores 2 checks`: only the Eurocode checks of config['checks']

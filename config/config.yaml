@@ -57,6 +57,19 @@ studies:
     sweep:
       alpha: [{start: 0.2, stop: 1.2, step: 0.02}]
 
+# When does the bridge need interaction? (docs/interaction.md) The map over (kappa, gamma)
+# at resonance: each value, and the train's own (the paper's kappa 1.01, gamma 1.1495), so
+# the lines of figures 6-9 are on the grid; alpha: the peak region, with alpha = 1.
+interaction_map:
+  kappa: [{start: 0.1, stop: 1.0, step: 0.1}, 1.2, 1.4, 1.6, 1.8, 2.0]
+  gamma: [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0]
+  alpha: [0.95, 0.97, 0.99, 1.0, 1.01, 1.02, 1.03, 1.04, 1.05, 1.07, 1.1]
+# The additional damping that makes a moving load match vehicle model c (ETR500Y), for
+# simply supported spans at the lower limit and the middle of EN 1991-2 Figure 6.10
+added_damping:
+  spans: [5, 7.5, 10, 15, 20, 25, 30, 40]
+  bands: [lower, middle]
+
 # Eurocode dynamic checks (EN 1991-2 6.4.6, EN 1990 A2.4.4), one check file each
 # (docs/checks.md); `snakemake --cores 2 checks` makes only these.
 checks:

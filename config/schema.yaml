@@ -84,6 +84,30 @@ properties:
               type: array
               minItems: 1
               items: {type: number, minimum: 0, exclusiveMaximum: 1}
+  interaction_map:
+    type: object
+    additionalProperties: false
+    required: [kappa, gamma, alpha]
+    description: the (kappa, gamma) map at resonance, plus the train's own values
+    properties:
+      kappa: {$ref: "#/definitions/values"}
+      gamma: {$ref: "#/definitions/values"}
+      alpha: {$ref: "#/definitions/values"}
+  added_damping:
+    type: object
+    additionalProperties: false
+    required: [spans, bands]
+    properties:
+      spans:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 4, maximum: 100}
+      bands:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [lower, middle]}
   checks:
     type: array
     default: []

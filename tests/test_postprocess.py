@@ -76,5 +76,5 @@ def test_butterworth_sections_filter_as_scipy_designs_them(cutoff, fs):
     ours, theirs = butterworth_sos(cutoff, fs), butter(4, cutoff, fs=fs, output="sos")
     x = np.random.default_rng(1).normal(size=4000)
     np.testing.assert_allclose(sosfilt(ours, x), sosfilt(theirs, x), atol=1e-12)
-    freq, h = sosfreqz(ours, worN=[0.0, cutoff], fs=fs)
+    _, h = sosfreqz(ours, worN=[0.0, cutoff], fs=fs)
     np.testing.assert_allclose(np.abs(h), [1.0, 2**-0.5], rtol=1e-12)  # -3 dB at the cut-off

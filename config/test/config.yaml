@@ -40,6 +40,13 @@ studies:
     bridge: config/bridges/two_span_2x20.yaml
     sweep:
       alpha: [0.5, 1.0]
+interaction_map:     # on the kappa and gamma lines of the studies above
+  kappa: [1.2]
+  gamma: [0.5]
+  alpha: [0.98, 1.0, 1.02]
+added_damping:
+  spans: [10]
+  bands: [lower]
 checks:
   - config/test/checks/tiny.yaml
 archive:

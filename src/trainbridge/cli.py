@@ -1,4 +1,5 @@
-"""Command line: `trainbridge simulate | info | modes | envelope | check ...`.
+"""Command line: `trainbridge simulate | info | modes | envelope | check | map-point |
+added-damping ...`.
 
 Bad input exits with status 2 and one line on stderr naming the field; nothing is written.
 """
@@ -88,6 +89,24 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--out", help="one job: its envelope NetCDF file")
     c.add_argument("--out-dir", help="the whole check: folder for the envelopes and summary")
     c.add_argument("--threads", type=int, default=1, help="threads per envelope (default 1)")
+    mp = sub.add_parser("map-point", help="one point of the (kappa, gamma) interaction map")
+    mp.add_argument("--kappa", type=float, help="frequency ratio (default: the train's own)")
+    mp.add_argument("--gamma", type=float, help="mass ratio (default: the train's own)")
+    mp.add_argument("--alpha", required=True, help="comma list of alpha values, with 1")
+    mp.add_argument("--moving", action="store_true", help="the moving load (gamma only)")
+    mp.add_argument("--zeta", type=float, help="bridge damping ratio (default: the bridge's)")
+    mp.add_argument("--dt", type=float, help="time step (s)")
+    mp.add_argument("--free-time", type=float, help="time after the last axle leaves (s)")
+    mp.add_argument("--n-modes", type=int, help="number of bridge modes (default: Eurocode)")
+    mp.add_argument("--train", help="train name or file (default: etr500y)")
+    mp.add_argument("--bridge", help="bridge YAML file (default: the paper's 34 m bridge)")
+    mp.add_argument("--out", required=True, help="output NetCDF file")
+    ad = sub.add_parser("added-damping", help="equivalent additional damping of one span")
+    ad.add_argument("--span", type=float, required=True, help="span L (m), 4 to 100")
+    ad.add_argument("--band", required=True, help="lower or middle (EN 1991-2 Figure 6.10)")
+    ad.add_argument("--train", default="etr500y", help="train with vehicle data")
+    ad.add_argument("--model", default="c", help="vehicle model (a, b or c)")
+    ad.add_argument("--out", required=True, help="output NetCDF file")
     return p
 
 
@@ -193,6 +212,47 @@ def _check(args: argparse.Namespace) -> None:
     rows = checks.summary(check, envelopes)
     checks.write_summary(check, rows, folder)
     print((folder / "summary.md").read_text())
+
+
+def _map_point(args: argparse.Namespace) -> None:
+    from trainbridge.interaction import map_job
+    from trainbridge.io import write_record
+    from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME
+
+    if not args.out.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    try:
+        alphas = [float(a) for a in args.alpha.split(",")]
+    except ValueError:
+        raise InputError(f"'--alpha' takes a comma list of numbers, got '{args.alpha}'") from None
+    record = map_job(args.kappa, args.gamma, alphas, moving=args.moving, zeta=args.zeta,
+                     dt=DEFAULT_DT if args.dt is None else args.dt,
+                     free_time=DEFAULT_FREE_TIME if args.free_time is None else args.free_time,
+                     n_modes=args.n_modes, train=args.train, bridge=args.bridge)  # fmt: skip
+    write_record(record, args.out)
+    print(f"kappa = {record.attrs['kappa']:.4f}, gamma = {record.attrs['gamma']:.4f} -> {args.out}")
+
+
+def _added_damping(args: argparse.Namespace) -> None:
+    from trainbridge.interaction import BANDS, damping_job, damping_speeds, family_bridge
+    from trainbridge.io import write_record
+
+    if args.band not in BANDS:
+        raise InputError(f"'--band' must be one of {', '.join(BANDS)}, got '{args.band}'")
+    if args.model not in MODELS[1:]:
+        raise InputError(f"'--model' must be one of {', '.join(MODELS[1:])}, got '{args.model}'")
+    if not args.out.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    family_bridge(args.span, args.band)  # the span checked before the work
+    record = damping_job(args.span, args.band, damping_speeds(args.span, args.band, args.train),
+                         args.model, args.train)  # fmt: skip
+    write_record(record, args.out)
+    d = record.data
+    print(
+        f"L = {args.span:g} m ({args.band}): f_b = {d['f_b'][1]:.3f} Hz, delta zeta: "
+        f"{100 * d['delta_zeta_a'][1]:.3f} % (acceleration), {100 * d['delta_zeta_u'][1]:.3f} % "
+        f"(displacement), eq. (6.13) {100 * d['delta_zeta_en1991'][1]:.3f} % -> {args.out}"
+    )
 
 
 def modes_table(bridge) -> str:
@@ -323,6 +383,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             _envelope(args)
         elif args.command == "check":
             _check(args)
+        elif args.command == "map-point":
+            _map_point(args)
+        elif args.command == "added-damping":
+            _added_damping(args)
         else:
             print(info_table(args.train, args.bridge))
     except InputError as exc:

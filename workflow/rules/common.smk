@@ -151,6 +151,72 @@ def sim_args(wildcards):
 
 
 PAPER = "Liu, Reynders, De Roeck, Lombaert (2009), J. Sound Vib. 325, 240-251"
+
+
+# The interaction map and the damping study (docs/interaction.md)
+def _map_points(cfg):
+    """tag -> (kappa or None, gamma or None): None is the train's own value ('own')."""
+    from trainbridge.studies import expand_values, fmt
+
+    spec = cfg.get("interaction_map")
+    if not spec:
+        return {}, {}
+    kappas = [None, *expand_values(spec["kappa"], "interaction_map.kappa")]
+    gammas = [None, *expand_values(spec["gamma"], "interaction_map.gamma")]
+
+    def tag(x):
+        return "own" if x is None else fmt(x)
+
+    points = {f"k{tag(k)}_g{tag(g)}": (k, g) for k in kappas for g in gammas}
+    moving = {f"g{tag(g)}": g for g in gammas}
+    return points, moving
+
+
+def _map_alphas(cfg):
+    from trainbridge.studies import expand_values
+
+    if not cfg.get("interaction_map"):
+        return ""
+    alphas = expand_values(cfg["interaction_map"]["alpha"], "interaction_map.alpha")
+    if 1.0 not in alphas:
+        raise ValueError("config: interaction_map.alpha must hold alpha = 1")
+    return ",".join(f"{a:g}" for a in alphas)
+
+
+MAP_POINTS, MAP_MOVING = _map_points(config)
+MAP_ALPHAS = _map_alphas(config)
+DAMPING_FILES = [
+    f"results/damping/L{span:g}_{band}.nc"
+    for span in config.get("added_damping", {}).get("spans", [])
+    for band in config["added_damping"]["bands"]
+]
+
+
+def _sim_options():
+    sim = config["simulation"]
+    out = f"--alpha {MAP_ALPHAS} --zeta {config['reference']['zeta']} --dt {sim['dt']}"
+    out += f" --free-time {sim['free_time']} --train {config['train']} --bridge {config['bridge']}"
+    return out + (f" --n-modes {sim['n_modes']}" if sim["n_modes"] else "")
+
+
+def map_args(wildcards):
+    kappa, gamma = MAP_POINTS[wildcards.tag]
+    args = _sim_options()
+    args += "" if kappa is None else f" --kappa {kappa:g}"
+    return args + ("" if gamma is None else f" --gamma {gamma:g}")
+
+
+def map_moving_args(wildcards):
+    gamma = MAP_MOVING[wildcards.tag]
+    return _sim_options() + ("" if gamma is None else f" --gamma {gamma:g}")
+
+
+#: study-like datasets of the map and the damping study (results/studies/<name>.nc)
+EXTRA_STUDIES = (["interaction_map"] if MAP_POINTS else []) + (
+    ["added_damping"] if DAMPING_FILES else []
+)
+
+
 _LINES = (
     "for the moving load model (solid black line), vehicle model a (solid gray line), "
     "vehicle model b (dashed black line) and vehicle model c (dashed gray line)."
@@ -217,8 +283,33 @@ FIGURES = {
         "model c (dashed), against the speed parameter alpha = v / (f_b d): (a) DAFu at "
         "mid-span of span 1; (b) maximum filtered acceleration at mid-span of span 1 (black) "
         "and anywhere on the deck (gray), as EN 1990 A2.4.4.2.1 asks."),
+    "figS3_interaction_map": dict(
+        studies=["interaction_map"], var="R_a",
+        caption="Not in the paper (docs/interaction.md): the reduction of the maximum mid-span "
+        "acceleration by interaction, R_a = 1 - a_max(model c) / a_max(moving load), over the "
+        "frequency ratio kappa and the mass ratio gamma of the ETR500Y on the paper's bridge: "
+        "(a) at alpha = 1, (b) at each model's own peak over alpha 0.95-1.10. Labelled "
+        "contours at 5, 10, 20 and 30 %; hatched where the moving load alone is within 5 %; "
+        "the paper's reference point (star) and the lines of figures 6-9 (dashed)."),
+    "figS4_model_a_vs_c": dict(
+        studies=["interaction_map"], var="D_a",
+        caption="Not in the paper (docs/interaction.md): when is a 1-DOF vehicle enough? "
+        "a_max(model a) / a_max(model c) - 1 at alpha = 1 over (kappa, gamma), in %, with the "
+        "paper's reference point and the lines of figures 6-9."),
+    "figS5_added_damping": dict(
+        studies=["added_damping"], var="delta_zeta_a",
+        caption="Not in the paper (docs/interaction.md): the additional damping that makes "
+        "the moving-load envelope peak (140-420 km/h) equal the vehicle model c envelope "
+        "peak of the ETR500Y, for acceleration (a) and displacement (b), on simply supported "
+        "spans at the lower limit (circles) and the middle (squares) of the EN 1991-2 Figure "
+        "6.10 frequency band, next to EN 1991-2 eq. (6.13) (line). Below the line, the "
+        "Eurocode credits more damping than interaction gives: unconservative."),
 }  # fmt: skip
-FIGURES = {k: v for k, v in FIGURES.items() if all(s in STUDIES for s in v["studies"])}
+FIGURES = {
+    k: v
+    for k, v in FIGURES.items()
+    if all(s in STUDIES or s in EXTRA_STUDIES for s in v["studies"])
+}
 FIGURES["fig05_acc_time_spectrum"]["point"] = REFERENCE_POINT.name
 
 # the paper's own figures 3-13 (not the supplementary S1, S2) and the studies its claims use
@@ -263,7 +354,9 @@ def figure_inputs(wildcards):
 
 def archive_inputs(wildcards):
     files = {
-        "studies": expand("results/studies/{study}.nc", study=STUDIES),
+        "studies": expand(
+            "results/studies/{study}.nc", study=[*STUDIES, *EXTRA_STUDIES]
+        ),
         "tables": expand("results/tables/{study}.csv", study=STUDIES)
         + [
             "results/tables/table1.csv",

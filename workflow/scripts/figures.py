@@ -161,6 +161,73 @@ def draw_two_span(inputs: dict[str, str], out: dict[str, str], caption: str) -> 
         _finish(fig, out, caption)
 
 
+def _map_panel(ax, ds: xr.Dataset, var: str, levels, label: str, hatch_below=None) -> None:
+    """A filled contour over (kappa, gamma), labelled contours, the reference point and the
+    lines of figures 6-9 (kappa at the train's gamma; gamma at the train's kappa)."""
+    import numpy as np
+
+    k, g = ds.kappa.values, ds.gamma.values
+    z = 100 * ds[var].values.T  # percent, gamma on the vertical axis
+    filled = ax.contourf(k, g, z, levels=30, cmap="Greys")
+    plt.colorbar(filled, ax=ax, label=label)
+    lines = ax.contour(k, g, z, levels=levels, colors="black", linewidths=0.8)
+    ax.clabel(lines, fmt="%g %%", fontsize=7)
+    if hatch_below is not None:
+        ax.contourf(k, g, np.abs(z), levels=[0, hatch_below], colors="none", hatches=["///"])
+        ax.contour(k, g, np.abs(z), levels=[hatch_below], colors="white", linewidths=1.2,
+                   linestyles="--")  # fmt: skip
+    k0, g0 = ds.attrs["kappa_reference"], ds.attrs["gamma_reference"]
+    ax.axhline(g0, color="0.35", linestyle="--", linewidth=0.9, label="line of figures 6-7")
+    ax.axvline(k0, color="0.35", linestyle=":", linewidth=0.9, label="line of figures 8-9")
+    ax.plot([k0], [g0], "*", color="white", markeredgecolor="black", markersize=12,
+            label=f"the paper's case ({k0:.2f}, {g0:.3f})")  # fmt: skip
+    ax.set_xlabel(LABELS["kappa"])
+    ax.set_ylabel(LABELS["gamma"])
+    ax.legend(frameon=True, fontsize=6, loc="upper left")
+
+
+def draw_interaction_map(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure S3: R_a over (kappa, gamma) at alpha = 1 and at the peaks."""
+    with open_result(inputs["interaction_map"]) as ds:
+        fig, axes = _new(2, width=5.2, height=4.4)
+        for ax, var, title in ((axes[0], "R_a", "(a) alpha = 1"),
+                               (axes[1], "R_a_peak", "(b) at the peaks")):  # fmt: skip
+            _map_panel(ax, ds, var, [5, 10, 20, 30], r"$R_a$ [%]", hatch_below=5)
+            ax.set_title(title, fontsize=9)
+        _finish(fig, out, caption)
+
+
+def draw_model_a_vs_c(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure S4: a_max(a) / a_max(c) - 1 over (kappa, gamma)."""
+    with open_result(inputs["interaction_map"]) as ds:
+        fig, (ax,) = _new(width=6.0, height=4.4)
+        _map_panel(ax, ds, "D_a", [-2, -1, -0.5, 0.5, 1, 2], "model a vs c [%]")
+        _finish(fig, out, caption)
+
+
+def draw_added_damping(inputs: dict[str, str], out: dict[str, str], caption: str) -> None:
+    """Figure S5: Delta zeta_eq against the span, next to EN 1991-2 eq. (6.13)."""
+    import numpy as np
+
+    from trainbridge.damping import additional_damping
+
+    with open_result(inputs["added_damping"]) as ds:
+        fig, axes = _new(2, width=5.0)
+        spans = np.linspace(float(ds.span.min()), float(ds.span.max()), 200)
+        ec = [100 * additional_damping(L) for L in spans]
+        for ax, var, title in ((axes[0], "delta_zeta_a", "(a) acceleration"),
+                               (axes[1], "delta_zeta_u", "(b) displacement")):  # fmt: skip
+            ax.plot(spans, ec, color="black", label="EN 1991-2 eq. (6.13)")
+            for band, marker in (("lower", "o"), ("middle", "s")):
+                if band in ds.band.values:
+                    ax.plot(ds.span, 100 * ds[var].sel(band=band), marker, color="0.35",
+                            linestyle="--", linewidth=0.8, label=f"{band} of the band")  # fmt: skip
+            ax.axhline(0.0, color="0.8", linewidth=0.6)
+            _decorate(ax, "span L [m]", r"$\Delta\zeta$ [%]", legend_size=7)
+            ax.set_title(title, fontsize=9)
+        _finish(fig, out, caption)
+
+
 DRAW: dict[str, Callable] = {
     "fig03_daf_alpha": _one_sweep("alpha", "daf_u"),
     "fig04_amax_alpha": _one_sweep("alpha", "a_max"),
@@ -175,6 +242,9 @@ DRAW: dict[str, Callable] = {
     "fig13_amax_zeta": _one_sweep("zeta", "a_max", scale=100.0),
     "figS1_pivot_sensitivity": draw_pivot,
     "figS2_two_span_alpha": draw_two_span,
+    "figS3_interaction_map": draw_interaction_map,
+    "figS4_model_a_vs_c": draw_model_a_vs_c,
+    "figS5_added_damping": draw_added_damping,
 }
 
 

@@ -1,0 +1,87 @@
+# When does a bridge need interaction? The (kappa, gamma) map at resonance and the
+# equivalent additional damping of simply supported spans (docs/interaction.md).
+
+
+rule map_point:
+    input:
+        train=config["train"],
+        bridge=config["bridge"],
+    output:
+        "results/maps/points/{tag}.nc",
+    log:
+        "results/logs/maps/{tag}.log",
+    wildcard_constraints:
+        tag="k[^_/]+_g[^_/]+",
+    group:
+        "points"
+    params:
+        args=map_args,
+        code_version=CODE_VERSION,
+    shell:
+        "python -m trainbridge map-point {params.args} --out {output} > {log} 2>&1"
+
+
+rule map_moving:
+    input:
+        train=config["train"],
+        bridge=config["bridge"],
+    output:
+        "results/maps/moving/{tag}.nc",
+    log:
+        "results/logs/maps/moving_{tag}.log",
+    wildcard_constraints:
+        tag="g[^_/]+",
+    group:
+        "points"
+    params:
+        args=map_moving_args,
+        code_version=CODE_VERSION,
+    shell:
+        "python -m trainbridge map-point --moving {params.args} --out {output} > {log} 2>&1"
+
+
+rule aggregate_map:
+    input:
+        points=[f"results/maps/points/{t}.nc" for t in MAP_POINTS],
+        moving=[f"results/maps/moving/{t}.nc" for t in MAP_MOVING],
+        train=config["train"],
+        bridge=config["bridge"],
+    output:
+        nc="results/studies/interaction_map.nc",
+        csv="results/tables/interaction_map.csv",
+    log:
+        "results/logs/maps/aggregate.log",
+    params:
+        points=MAP_POINTS,
+        moving=MAP_MOVING,
+    script:
+        "../scripts/interaction.py"
+
+
+rule damping_point:
+    output:
+        "results/damping/L{span}_{band}.nc",
+    log:
+        "results/logs/damping/L{span}_{band}.log",
+    wildcard_constraints:
+        span="[0-9.]+",
+        band="lower|middle",
+    group:
+        "points"
+    params:
+        code_version=CODE_VERSION,
+    shell:
+        "python -m trainbridge added-damping --span {wildcards.span} --band {wildcards.band}"
+        " --out {output} > {log} 2>&1"
+
+
+rule aggregate_damping:
+    input:
+        DAMPING_FILES,
+    output:
+        nc="results/studies/added_damping.nc",
+        csv="results/tables/added_damping.csv",
+    log:
+        "results/logs/damping/aggregate.log",
+    script:
+        "../scripts/interaction.py"
