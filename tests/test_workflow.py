@@ -42,7 +42,8 @@ def done(tmp_path_factory) -> Path:
     """A scratch repo on which the tiny workflow has run once."""
     root = _copy_repo(tmp_path_factory.mktemp("wf"))
     dry = planned(root)
-    assert dry["simulate_point"] == 11 and dry["figure"] == 13 and dry["aggregate_study"] == 7
+    assert dry["simulate_point"] == 11 and dry["figure"] == 16 and dry["aggregate_study"] == 7
+    assert dry["map_point"] == 4 and dry["map_moving"] == 2 and dry["damping_point"] == 1
     smk(root)
     return root
 
@@ -51,9 +52,11 @@ def _all_outputs(root: Path) -> list[Path]:
     figs = [f"fig{n}" for n in ("03_daf_alpha", "04_amax_alpha", "05_acc_time_spectrum",
             "06_daf_kappa", "07_amax_kappa", "08_daf_gamma", "09_amax_gamma", "10_daf_alpha_ei",
             "11_amax_alpha_ei", "12_daf_zeta", "13_amax_zeta", "S1_pivot_sensitivity",
-            "S2_two_span_alpha")]  # fmt: skip
+            "S2_two_span_alpha", "S3_interaction_map", "S4_model_a_vs_c",
+            "S5_added_damping")]  # fmt: skip
     out = [root / f"results/figures/{f}.{e}" for f in figs for e in ("pdf", "png")]
-    studies = ["speed", "kappa", "gamma", "stiffness", "damping", "pivot", "two_span"]
+    studies = ["speed", "kappa", "gamma", "stiffness", "damping", "pivot", "two_span",
+               "interaction_map", "added_damping"]  # fmt: skip
     out += [root / f"results/studies/{s}.nc" for s in studies]
     out += [root / f"results/tables/{s}.csv" for s in studies]
     out += [root / f"results/tables/{t}" for t in ("table1.csv", "table1.md", "claims.md")]
@@ -109,6 +112,34 @@ def test_check_summary_is_a_pass_fail_table_from_its_envelopes(done):
     assert "| peak deck acceleration" in (done / "results/checks/tiny/summary.md").read_text()
 
 
+def test_the_map_on_the_kappa_and_gamma_lines_equals_the_studies(done):
+    with xr.open_dataset(done / "results/studies/interaction_map.nc") as m, \
+            xr.open_dataset(done / "results/studies/kappa.nc") as k, \
+            xr.open_dataset(done / "results/studies/gamma.nc") as g:  # fmt: skip
+        assert m.R_a.attrs["units"] == "1" and m.a_max_c.attrs["units"] == "m s-2"
+        on_kappa = m.sel(kappa=1.2, gamma=m.attrs["gamma_reference"])
+        study = k.sel(kappa=1.2)
+        assert float(on_kappa.a_max_c) == float(study.a_max.sel(model="c"))
+        assert float(on_kappa.R_a) == pytest.approx(
+            1 - float(study.a_max.sel(model="c")) / float(study.a_max.sel(model="moving")),
+            rel=1e-12)  # fmt: skip
+        on_gamma = m.sel(kappa=m.attrs["kappa_reference"], gamma=0.5)
+        study = g.sel(gamma=0.5)
+        assert float(on_gamma.a_max_moving) == float(study.a_max.sel(model="moving"))
+        assert float(on_gamma.R_u) == pytest.approx(
+            1 - float(study.daf_u.sel(model="c")) / float(study.daf_u.sel(model="moving")),
+            rel=1e-12)  # fmt: skip
+    table = (done / "results/tables/interaction_map.csv").read_text().splitlines()
+    assert table[0].startswith("kappa,gamma,R_a,R_u,R_a_peak,R_u_peak,a_max_moving,a_max_c")
+    assert len(table) == 1 + 4
+    with xr.open_dataset(done / "results/studies/added_damping.nc") as d:
+        assert d.delta_zeta_a.attrs["units"] == "1" and d.span.attrs["units"] == "m"
+        assert float(d.delta_zeta_en1991.sel(band="lower", span=10.0)) == pytest.approx(
+            0.01 * 0.123 / 0.374)  # fmt: skip
+    claims = (done / "results/tables/claims.md").read_text()
+    assert "Beyond the paper" in claims and claims.count("**Found:**") >= 5
+
+
 def test_claims_confront_the_paper(done):
     text = (done / "results/tables/claims.md").read_text()
     assert text.count("**Paper:**") == 6 and text.count("**Verdict:**") == 6
@@ -143,7 +174,7 @@ def test_editing_plotting_code_reruns_only_figures(done):
     try:
         script.write_text(original + "\n# an edit\n")
         jobs = planned(done)
-        assert jobs == {"figure": 13, "check_figure": 4, "all": 1}
+        assert jobs == {"figure": 16, "check_figure": 4, "all": 1}
     finally:
         script.write_text(original)
         os.utime(script, (1, 1))
@@ -183,7 +214,7 @@ def test_archive_and_rebuild_without_simulation(done, tmp_path):
                          text=True, check=True, env=_env(done))  # fmt: skip
     assert "verified" in out.stdout
     rebuilt = tmp_path / "x" / top / "rebuilt"
-    assert len(list((rebuilt / "figures").glob("*.png"))) == 13
+    assert len(list((rebuilt / "figures").glob("*.png"))) == 16
     original = (done / "results/tables/claims.md").read_text()
     assert (rebuilt / "tables/claims.md").read_text() == original
     # a damaged archive is refused, naming the file

@@ -7,7 +7,8 @@ that lets a moving load stand in for interaction (EN 1991-2 6.4.6.4(4), eq. 6.13
   (kappa changes the suspension, not the loads): `map_point` with model 'moving' and
   kappa None is its one run per gamma.
 - `reductions`: R = 1 - X(c) / X(moving) at alpha = 1 and at each model's own peak.
-- `fit_reduction`: a closed form for R_a(kappa, gamma) a designer can use, and its error.
+- `fit_reduction`: a closed form for R_a(kappa, gamma) a designer can use (two constants),
+  and its error.
 - `band_frequency`, `mass_rule`, `family_bridge`: the simply supported bridges of the
   damping study (EN 1991-2 Figure 6.10 band, a stated mass rule, Table 6.6 damping).
 - `equivalent_damping`: the Delta zeta that makes the moving-load envelope peak equal the
@@ -80,15 +81,15 @@ def reductions(moving: np.ndarray, vehicle: np.ndarray, alphas: np.ndarray) -> t
             1.0 - float(np.max(vehicle)) / float(np.max(moving)))  # fmt: skip
 
 
-def reduction_model(kappa, gamma, c1: float, c2: float, c3: float):
-    """R_a ~ c1 gamma / (1 + c2 gamma) * kappa^2 / sqrt((1 - kappa^2)^2 + (c3 kappa)^2).
+def reduction_model(kappa, gamma, c1: float, c3: float):
+    """R_a ~ c1 gamma kappa^2 / sqrt((1 - kappa^2)^2 + (c3 kappa)^2).
 
-    The vehicle's suspension as a base-excited oscillator tuned by kappa (kappa^2 over the
-    resonance magnification of a vehicle with damping c3 / 2), and the share of its mass in
-    the vibrating system, saturating in gamma."""
+    Linear in the mass ratio gamma (the map is, within its error); in kappa the shape of a
+    tuned absorber's effect: nothing for a soft suspension (kappa -> 0, the car body rides
+    as a moving load), most near tuning (kappa ~ 1, widened by c3), a plateau for a stiff
+    one (the vehicle moves with the deck and adds mass)."""
     kappa, gamma = np.asarray(kappa, dtype=float), np.asarray(gamma, dtype=float)
-    return (c1 * gamma / (1.0 + c2 * gamma) * kappa**2
-            / np.sqrt((1.0 - kappa**2) ** 2 + (c3 * kappa) ** 2))  # fmt: skip
+    return c1 * gamma * kappa**2 / np.sqrt((1.0 - kappa**2) ** 2 + (c3 * kappa) ** 2)
 
 
 def fit_reduction(kappa: np.ndarray, gamma: np.ndarray, r: np.ndarray) -> dict[str, float]:
@@ -102,9 +103,9 @@ def fit_reduction(kappa: np.ndarray, gamma: np.ndarray, r: np.ndarray) -> dict[s
     def residual(c):
         return reduction_model(kappa[ok], gamma[ok], *c) - r[ok]
 
-    fit = least_squares(residual, x0=[0.3, 0.5, 1.0], bounds=([0, 0, 0.05], [10, 50, 10]))
+    fit = least_squares(residual, x0=[0.1, 1.0], bounds=([0, 0.05], [10, 10]))
     err = residual(fit.x)
-    return {"c1": float(fit.x[0]), "c2": float(fit.x[1]), "c3": float(fit.x[2]),
+    return {"c1": float(fit.x[0]), "c3": float(fit.x[1]),
             "max_error": float(np.abs(err).max()),
             "rms_error": float(np.sqrt(np.mean(err**2)))}  # fmt: skip
 

@@ -22,7 +22,7 @@ rule table1:
 
 rule claims:
     input:
-        **{s: f"results/studies/{s}.nc" for s in CLAIM_STUDIES},
+        **{s: f"results/studies/{s}.nc" for s in [*CLAIM_STUDIES, *EXTRA_STUDIES]},
     output:
         md=report(
             "results/tables/claims.md",

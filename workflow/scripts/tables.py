@@ -119,7 +119,73 @@ def claims(studies: dict[str, str]) -> str:
         paper, ours, verdict = fn(ds[study])
         out += [f"- **Paper:** {paper}", *[f"- **Computed:** {line}" for line in ours],
                 f"- **Verdict:** {verdict}", ""]  # fmt: skip
+    beyond = [(7, "Where interaction matters: the (kappa, gamma) map", "interaction_map",
+               _beyond_map),
+              (8, "When is a 1-DOF vehicle (model a) enough?", "interaction_map", _beyond_a_vs_c),
+              (9, "Is the Eurocode's additional damping (eq. 6.13) safe for this train?",
+               "added_damping", _beyond_damping)]  # fmt: skip
+    if any(study in ds for _, _, study, _ in beyond):
+        out += ["# Beyond the paper (docs/interaction.md)", ""]
+    for n, title, study, fn in beyond:
+        if study in ds:
+            out += [f"## {n}. {title}", "", *[f"- **Found:** {line}" for line in fn(ds[study])],
+                    ""]  # fmt: skip
     return "\n".join(out)
+
+
+def _beyond_map(m: xr.Dataset) -> list[str]:
+    import numpy as np
+
+    k0, g0 = m.attrs["kappa_reference"], m.attrs["gamma_reference"]
+    ref = m.sel(kappa=k0, gamma=g0)
+    r = m.R_a.values
+    i, j = np.unravel_index(np.nanargmax(r), r.shape)
+    small = np.abs(r) <= 0.05
+    fit = {k[len("fit_R_a_") :]: v for k, v in m.attrs.items() if k.startswith("fit_R_a_")}
+    kmax = [float(m.kappa[a]) for a in range(m.kappa.size) if small[a].all()]
+    return [
+        f"at the paper's case (kappa {k0:.3f}, gamma {g0:.4f}): R_a = "
+        f"{100 * float(ref.R_a):.1f} % at alpha = 1 and {100 * float(ref.R_a_peak):.1f} % at "
+        f"the peaks; R_u = {100 * float(ref.R_u):.1f} % and {100 * float(ref.R_u_peak):.1f} %",
+        f"largest R_a on the grid: {100 * r[i, j]:.1f} % at kappa {float(m.kappa[i]):g}, gamma "
+        f"{float(m.gamma[j]):g}; at the peaks up to {100 * float(m.R_a_peak.max()):.1f} %",
+        f"the moving load alone is within 5 % (|R_a| <= 5 %, alpha = 1) at "
+        f"{100 * small.mean():.0f} % of the {r.size} grid points"
+        + (f", for every gamma when kappa <= {max(kmax):g}" if kmax else ""),
+        f"fitted rule: R_a = {fit['c1']:.4f} gamma kappa^2 / sqrt((1 - kappa^2)^2 + "
+        f"({fit['c3']:.3f} kappa)^2), largest error {100 * fit['max_error']:.1f} percentage "
+        f"points, r.m.s. {100 * fit['rms_error']:.1f}",
+    ]
+
+
+def _beyond_a_vs_c(m: xr.Dataset) -> list[str]:
+    import numpy as np
+
+    d = m.D_a.values
+    i, j = np.unravel_index(np.nanargmax(np.abs(d)), d.shape)
+    within = np.abs(d) <= 0.005
+    return [
+        f"a_max(model a) / a_max(model c) - 1 at alpha = 1 lies within +-0.5 % at "
+        f"{100 * within.mean():.0f} % of the grid; the largest difference is "
+        f"{100 * d[i, j]:+.1f} % at kappa {float(m.kappa[i]):g}, gamma {float(m.gamma[j]):g}",
+    ]
+
+
+def _beyond_damping(z: xr.Dataset) -> list[str]:
+    out = []
+    for band in map(str, z.band.values):
+        one = z.sel(band=band)
+        spans = one.span.values
+        worse = [f"{L:g}" for L, a, e in zip(spans, one.delta_zeta_a.values,
+                                             one.delta_zeta_en1991.values, strict=True)
+                 if e > a]  # fmt: skip
+        low, high = 100 * float(one.delta_zeta_a.min()), 100 * float(one.delta_zeta_a.max())
+        out.append(
+            f"{band} of the EN 1991-2 Figure 6.10 band: Delta zeta_eq (acceleration) from "
+            f"{low:.2f} to {high:.2f} % over L = {spans.min():g}-{spans.max():g} m; eq. (6.13) "
+            f"credits more (unconservative for the ETR500Y) at L = {', '.join(worse) or 'none'} m"
+        )
+    return out
 
 
 def _claim_peak(s: xr.Dataset):
