@@ -1,6 +1,7 @@
 # Study expansion, point names, the code version and the figure catalogue.
 
 import hashlib
+import os
 import sys
 from importlib.util import find_spec
 from pathlib import Path
@@ -11,6 +12,10 @@ from trainbridge.version import __version__ as TB_VERSION
 
 # jobs run the Python that runs Snakemake (the project's venv), whether or not it is active
 shell.prefix(f'set -euo pipefail; PATH="{Path(sys.executable).parent}:$PATH"; ')
+# one BLAS thread per job: each job is one core's work, and idle OpenBLAS threads spinning
+# beside the other job cost ~40 % more CPU per job on 2 cores (README "Performance")
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def _check_files(cfg):
