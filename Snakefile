@@ -63,10 +63,11 @@ rule checks:
         CHECK_OUTPUTS,
 
 
-# `snakemake --cores 2 paper`: only the reproduction (figures 3-13, Table 1, the claims)
+# `snakemake --cores 2 paper`: only the reproduction (figures 3-13, Table 1, the paper's
+# claims)
 rule paper:
     input:
         expand("results/figures/{fig}.{ext}", fig=PAPER_FIGURES, ext=["pdf", "png"]),
         "results/tables/table1.csv",
         "results/tables/table1.md",
-        "results/tables/claims.md",
+        "results/tables/claims_paper.md",

@@ -21,9 +21,9 @@ from wfhelpers import SNAKEMAKE, TEST_CONFIG, _copy_repo, _env, smk
 pytestmark = pytest.mark.workflow
 
 
-def planned(root: Path, config: str = TEST_CONFIG) -> dict[str, int]:
-    """rule -> number of jobs a dry run would execute."""
-    out = smk(root, "--dry-run", config=config).stdout
+def planned(root: Path, config: str = TEST_CONFIG, target: str = "") -> dict[str, int]:
+    """rule -> number of jobs a dry run would execute (of `target`, default: all)."""
+    out = smk(root, *([target] if target else []), "--dry-run", config=config).stdout
     counts: dict[str, int] = {}
     if "Nothing to be done" in out:
         return counts
@@ -146,6 +146,12 @@ def test_claims_confront_the_paper(done):
     assert "(paper: 32 %)" in text
     table1 = (done / "results/tables/table1.md").read_text()
     assert "| Static axle load" in table1 and "176.4" in table1
+
+
+def test_paper_target_runs_only_the_reproduction(tmp_path):
+    jobs = planned(_copy_repo(tmp_path), target="paper")
+    assert jobs["simulate_point"] == 8 and jobs["claims"] == 1 and jobs["figure"] == 11
+    assert not {"map_point", "damping_point", "check_envelope"} & set(jobs)
 
 
 def test_noop_rerun_runs_nothing(done):

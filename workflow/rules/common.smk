@@ -349,6 +349,11 @@ def study_grid(wildcards):
     }
 
 
+def claims_inputs(wildcards):
+    studies = CLAIM_STUDIES + (EXTRA_STUDIES if wildcards.page == "claims" else [])
+    return {s: f"results/studies/{s}.nc" for s in studies}
+
+
 def figure_inputs(wildcards):
     spec = FIGURES[wildcards.fig]
     inputs = {s: f"results/studies/{s}.nc" for s in spec["studies"]}

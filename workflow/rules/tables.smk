@@ -20,16 +20,20 @@ rule table1:
         "../scripts/tables.py"
 
 
+# claims.md: the paper's claims and what the map and the damping study add; claims_paper.md:
+# the paper's claims only (the `paper` target, which does not run the map)
 rule claims:
     input:
-        **{s: f"results/studies/{s}.nc" for s in [*CLAIM_STUDIES, *EXTRA_STUDIES]},
+        unpack(claims_inputs),
     output:
         md=report(
-            "results/tables/claims.md",
+            "results/tables/{page}.md",
             caption="../report/claims.rst",
             category="Tables",
         ),
     log:
-        "results/logs/tables/claims.log",
+        "results/logs/tables/{page}.log",
+    wildcard_constraints:
+        page="claims|claims_paper",
     script:
         "../scripts/tables.py"
