@@ -375,20 +375,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `trainbridge` console script."""
     try:
         args = _parser().parse_args(argv)
-        if args.command == "simulate":
-            _simulate(args)
-        elif args.command == "modes":
-            _modes(args)
-        elif args.command == "envelope":
-            _envelope(args)
-        elif args.command == "check":
-            _check(args)
-        elif args.command == "map-point":
-            _map_point(args)
-        elif args.command == "added-damping":
-            _added_damping(args)
-        else:
-            print(info_table(args.train, args.bridge))
+        commands = {"simulate": _simulate, "modes": _modes, "envelope": _envelope,
+                    "check": _check, "map-point": _map_point, "added-damping": _added_damping,
+                    "info": lambda a: print(info_table(a.train, a.bridge))}  # fmt: skip
+        commands[args.command](args)
     except InputError as exc:
         print(f"trainbridge: error: {exc}", file=sys.stderr)
         return 2
