@@ -207,7 +207,10 @@ def test_archive_and_rebuild_without_simulation(done, tmp_path):
     top = names[0].split("/")[0]
     for member in ("SHA256SUMS", "metadata.json", "config.yaml", "pip-freeze.txt",
                    "studies/speed.nc", "tables/claims.md", "figures/fig05_acc_time_spectrum.png",
-                   "points/a1_z0.02.nc", "CITATION.cff"):  # fmt: skip
+                   "points/a1_z0.02.nc", "CITATION.cff", "studies/interaction_map.nc",
+                   "tables/added_damping.csv", "checks/tiny/summary.md",
+                   "checks/tiny/envelopes/lower/etr500y.nc", "checks/tiny/figures/governing.png",
+                   "inputs/tiny.yaml"):  # fmt: skip
         assert f"{top}/{member}" in names, member
     with tarfile.open(archive) as tar:
         meta = json.load(tar.extractfile(f"{top}/metadata.json"))

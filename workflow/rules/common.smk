@@ -367,7 +367,7 @@ def archive_inputs(wildcards):
         "studies": expand(
             "results/studies/{study}.nc", study=[*STUDIES, *EXTRA_STUDIES]
         ),
-        "tables": expand("results/tables/{study}.csv", study=STUDIES)
+        "tables": expand("results/tables/{study}.csv", study=[*STUDIES, *EXTRA_STUDIES])
         + [
             "results/tables/table1.csv",
             "results/tables/table1.md",
@@ -382,8 +382,14 @@ def archive_inputs(wildcards):
                 config["train"],
                 *TRAIN_TAGS,
                 *(f for b in BRIDGE_TAGS for f in _bridge_files(b)),
+                *(f for c in CHECK_FILES.values() for f in [c["check"], *c["files"]]),
             }
         ),
+        "checks": [
+            *CHECK_OUTPUTS,
+            *(f"results/checks/{name}/governing.nc" for name in CHECKS),
+            *(f for name in CHECKS for f in check_envelopes(Wildcards(name))),
+        ],
         "citation": "CITATION.cff",
     }
     if config["archive"]["include_points"]:
@@ -441,6 +447,13 @@ CHECK_FILES = {name: _check_inputs_of(c) for name, c in CHECKS.items()}
 
 def check_inputs(wildcards):
     return CHECK_FILES[wildcards.check]
+
+
+class Wildcards:
+    """The wildcards of a check's rules, for calling their input functions directly."""
+
+    def __init__(self, check):
+        self.check = check
 
 
 def check_envelopes(wildcards):

@@ -1,9 +1,10 @@
 """Pack the study datasets, tables, figures and provenance into one citable tar.gz.
 
 Snakemake `script:` job (rule archive). The archive holds <name>-<version>/ with
-studies/, tables/, figures/, points/, config.yaml (the resolved config), pip-freeze.txt,
-CITATION.cff, metadata.json (the citation fields of CITATION.cff and the provenance) and
-SHA256SUMS (of every other member); see workflow/scripts/rebuild.py.
+studies/, tables/, figures/, points/, checks/<name>/ (summaries, envelopes, governing
+passage, figures), config.yaml (the resolved config), pip-freeze.txt, CITATION.cff,
+metadata.json (the citation fields of CITATION.cff and the provenance) and SHA256SUMS (of
+every other member); see workflow/scripts/rebuild.py.
 """
 
 import datetime as dt
@@ -41,7 +42,9 @@ def build(groups: dict[str, list[str]], out: str, *, name: str, version: str, pa
     members: dict[str, bytes] = {}
     for group, files in groups.items():
         for f in files:
-            members[f"{group}/{Path(f).name}"] = Path(f).read_bytes()
+            # checks keep their folders (results/checks/<name>/...): names repeat per check
+            member = Path(f).relative_to("results/checks") if group == "checks" else Path(f).name
+            members[f"{group}/{member}"] = Path(f).read_bytes()
     members["config.yaml"] = yaml.safe_dump(config, sort_keys=False).encode()
     freeze = subprocess.run([sys.executable, "-m", "pip", "freeze"], capture_output=True,
                             text=True, check=True).stdout  # fmt: skip
@@ -80,7 +83,8 @@ def build(groups: dict[str, list[str]], out: str, *, name: str, version: str, pa
 
 
 def main(smk) -> None:
-    groups = {g: list(smk.input[g]) for g in ("studies", "tables", "figures", "points", "inputs")}
+    groups = {g: list(smk.input[g])
+              for g in ("studies", "tables", "figures", "points", "inputs", "checks")}  # fmt: skip
     build(groups, smk.output[0], name=smk.config["name"], version=smk.params.version,
           paper=smk.params.paper, config=dict(smk.config),
           figures=dict(smk.params.figures), citation=smk.input.citation)  # fmt: skip
