@@ -388,7 +388,7 @@ def archive_inputs(wildcards):
         "checks": [
             *CHECK_OUTPUTS,
             *(f"results/checks/{name}/governing.nc" for name in CHECKS),
-            *(f for name in CHECKS for f in check_envelopes(Wildcards(name))),
+            *(f for name in CHECKS for f in envelope_files(name)),
         ],
         "citation": "CITATION.cff",
     }
@@ -449,17 +449,15 @@ def check_inputs(wildcards):
     return CHECK_FILES[wildcards.check]
 
 
-class Wildcards:
-    """The wildcards of a check's rules, for calling their input functions directly."""
-
-    def __init__(self, check):
-        self.check = check
-
-
-def check_envelopes(wildcards):
-    check = CHECKS[wildcards.check]
+def envelope_files(name):
+    """The envelope files of check `name`, one per (mass variant, train)."""
+    check = CHECKS[name]
     return [
-        f"results/checks/{check.name}/envelopes/{variant}/{train}.nc"
+        f"results/checks/{name}/envelopes/{variant}/{train}.nc"
         for variant in check.variants
         for train in check.train_labels
     ]
+
+
+def check_envelopes(wildcards):
+    return envelope_files(wildcards.check)
