@@ -44,6 +44,7 @@ from trainbridge.errors import InputError
 from trainbridge.io import Record
 from trainbridge.loadmodels import MODELS, assemble
 from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
+from trainbridge.simulation import check_dt, passage_steps
 from trainbridge.train import Train
 
 if TYPE_CHECKING:
@@ -143,13 +144,6 @@ def modal_load_table(
     return table
 
 
-def passage_steps(axle_offset: np.ndarray, length: float, speed: float, dt: float,
-                  free_time: float) -> int:  # fmt: skip
-    """Steps of one passage, as `simulation.integrate` takes them: until `free_time` s after
-    the last axle has left the deck."""
-    return math.ceil(((axle_offset[-1] + length) / speed + free_time) / dt - 1e-9)
-
-
 def moving_sweep(
     deck: Deck,
     train: Train | AxleTrain,
@@ -162,8 +156,7 @@ def moving_sweep(
     from trainbridge.integrator import kernel_name
 
     basis = deck.basis
-    if 1.0 / dt <= 2.0 * deck.cutoff:
-        raise InputError(f"'dt' = {dt:g} s is too coarse for the {deck.cutoff:g} Hz filter")
+    check_dt(dt, deck.bridge)
     offsets, loads = np.asarray(train.axle_offsets, float), np.asarray(train.axle_loads, float)
     table = modal_load_table(basis, offsets, loads, LOAD_TABLE_STEP)
     speeds = np.asarray(speeds_kmh, dtype=float) / 3.6

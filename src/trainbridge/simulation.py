@@ -78,7 +78,7 @@ def resolve(
     else:
         speed = params.speed_kmh / 3.6
     n_modes = params.n_modes or new_bridge.default_n_modes()
-    _check_dt(params, new_bridge)
+    check_dt(params.dt, new_bridge)
     scale = {"mass_factor": m_factor, "stiffness_factor": k_factor, "damping_factor": c_factor}
     return Case(new_bridge, new_train, speed, n_modes, scale, new_bridge.basis(n_modes))
 
@@ -91,18 +91,27 @@ def _resolve_axle_train(params: SimulationParameters, train: AxleTrain, bridge) 
     speed = (params.alpha * train.critical_speed(bridge) if params.alpha is not None
              else params.speed_kmh / 3.6)  # fmt: skip
     n_modes = params.n_modes or bridge.default_n_modes()
-    _check_dt(params, bridge)
+    check_dt(params.dt, bridge)
     scale = {"mass_factor": 1.0, "stiffness_factor": 1.0, "damping_factor": 1.0}
     return Case(bridge, train, speed, n_modes, scale, bridge.basis(n_modes))
 
 
-def _check_dt(params: SimulationParameters, bridge) -> None:
+def check_dt(dt: float, bridge: BridgeBase) -> None:
+    """InputError unless the step dt (s) samples the bridge's filter band (Nyquist)."""
     fs_needed = 2.0 * bridge.cutoff_frequency
-    if 1.0 / params.dt <= fs_needed:
+    if 1.0 / dt <= fs_needed:
         raise InputError(
-            f"'dt' = {params.dt:g} s is too coarse: the {bridge.cutoff_frequency:g} Hz "
+            f"'dt' = {dt:g} s is too coarse: the {bridge.cutoff_frequency:g} Hz "
             f"filter needs dt < {1 / fs_needed:g} s"
         )
+
+
+def passage_steps(
+    axle_offset: np.ndarray, length: float, speed: float, dt: float, free_time: float
+) -> int:
+    """Steps of dt (s) in one passage at `speed` (m/s): until `free_time` s after the last
+    axle has left a deck of `length` m."""
+    return math.ceil(((axle_offset[-1] + length) / speed + free_time) / dt - 1e-9)
 
 
 def simulate(
@@ -155,7 +164,6 @@ def integrate(
     has left the deck.
     """
     b, basis = case.bridge, case.basis
-    t_end = (system.axle_offset[-1] + b.length) / case.speed + params.free_time
     if phi_out is None:
         phi_out = basis.phi(b.outputs)
     return newmark(
@@ -164,7 +172,9 @@ def integrate(
         phi_out=phi_out,
         speed=case.speed,
         dt=params.dt,
-        n_steps=math.ceil(t_end / params.dt - 1e-9),
+        n_steps=passage_steps(
+            system.axle_offset, b.length, case.speed, params.dt, params.free_time
+        ),
         convective=params.convective,
         record_forces=params.contact_forces,
         record_units=params.vehicle_dofs,
