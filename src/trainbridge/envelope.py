@@ -116,9 +116,14 @@ class Deck:
 
     @classmethod
     def of(cls, bridge: BridgeBase, zeta: float | None = None, n_modes: int | None = None):
+        """The deck of `bridge` (damping ratio zeta, n_modes modes; None: the bridge's)."""
         if zeta is not None:
             bridge = bridge.with_damping_ratio(zeta)
-        basis = bridge.basis(n_modes or bridge.default_n_modes())
+        return cls.on(bridge, bridge.basis(n_modes or bridge.default_n_modes()))
+
+    @classmethod
+    def on(cls, bridge: BridgeBase, basis: ModalBasis):
+        """The deck of `bridge` with a basis already made (e.g. a resolved Case's)."""
         return cls(bridge, basis, basis.phi(bridge.outputs[:1])[0],
                    np.ascontiguousarray(basis.phi(bridge.deck_grid())),
                    bridge.cutoff_frequency)  # fmt: skip

@@ -1,11 +1,11 @@
 """When does a bridge need interaction? Maps over (kappa, gamma), and the additional damping
 that lets a moving load stand in for interaction (EN 1991-2 6.4.6.4(4), eq. 6.13).
 
-- `map_point`: at one (kappa, gamma) of the paper's bridge and train, a_max, DAF_u and the
-  deck maximum of vehicle models over a grid of alpha (alpha = 1 and the peak region
-  0.95-1.10; the peaks shift with interaction). The moving load depends on gamma only
-  (kappa changes the suspension, not the loads): `map_point` with model 'moving' and
-  kappa None is its one run per gamma.
+- `map_job`, `map_point`: at one (kappa, gamma) of the paper's bridge and train, a_max,
+  DAF_u and the deck maximum of vehicle models over a grid of alpha (alpha = 1 and the
+  peak region 0.95-1.10; the peaks shift with interaction). The moving load depends on
+  gamma only (kappa changes the suspension, not the loads): `map_job(moving=True)` is its
+  one run per gamma.
 - `reductions`: R = 1 - X(c) / X(moving) at alpha = 1 and at each model's own peak.
 - `fit_reduction`: a closed form for R_a(kappa, gamma) a designer can use (two constants),
   and its error.
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,9 @@ from trainbridge.bridge import Bridge, BridgeBase
 from trainbridge.errors import InputError
 from trainbridge.io import Record
 from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME, SimulationParameters
+
+if TYPE_CHECKING:
+    from trainbridge.simulation import Case
 
 #: EN 1991-2 Figure 6.10: lower and upper limits of the fundamental frequency n0 (Hz)
 BANDS = ("lower", "middle")
@@ -39,31 +43,19 @@ DECK_TYPE = "prestressed_concrete"
 
 def map_point(
     model: str,
-    kappa: float | None,
-    gamma: float | None,
+    case: Case,
     alphas: Sequence[float],
-    *,
-    zeta: float | None = None,
-    train=None,
-    bridge=None,
     dt: float = DEFAULT_DT,
     free_time: float = DEFAULT_FREE_TIME,
-    n_modes: int | None = None,
 ) -> dict[str, np.ndarray]:
-    """a_max, daf_u, a_deck_max (arrays over alphas) of `model` at (kappa, gamma); None keeps
-    the train's own value. Each alpha is one passage, computed as `simulate` computes it."""
+    """a_max, daf_u, a_deck_max (arrays over alphas) of `model` on a resolved case (its
+    bridge, its train scaled to the point's kappa and gamma, case.speed at alpha = 1). Each
+    alpha is one passage, computed as `simulate` computes it."""
     from trainbridge.envelope import Deck, newmark_sweep
-    from trainbridge.simulation import resolve
 
-    params = SimulationParameters(model=model, alpha=1.0, kappa=kappa, gamma=gamma, zeta=zeta,
-                                  dt=dt, free_time=free_time, n_modes=n_modes)  # fmt: skip
-    case = resolve(params, train, bridge)
-    deck = Deck(case.bridge, case.basis, case.basis.phi(case.bridge.outputs[:1])[0],
-                np.ascontiguousarray(case.basis.phi(case.bridge.deck_grid())),
-                case.bridge.cutoff_frequency)  # fmt: skip
-    v_crit = case.speed  # m/s at alpha = 1
-    speeds_kmh = np.asarray(alphas, dtype=float) * v_crit * 3.6
-    out = newmark_sweep(deck, case.train, speeds_kmh, model, dt, free_time, threads=1)
+    speeds_kmh = np.asarray(alphas, dtype=float) * case.speed * 3.6
+    out = newmark_sweep(Deck.on(case.bridge, case.basis), case.train, speeds_kmh, model, dt,
+                        free_time, threads=1)  # fmt: skip
     u_static = postprocess.static_deflection(case.basis, case.train.axle_offsets,
                                              case.train.axle_loads,
                                              float(case.bridge.outputs[0]))  # fmt: skip
@@ -184,11 +176,17 @@ def map_job(
     alphas: Sequence[float],
     *,
     moving: bool = False,
-    **options,
+    zeta: float | None = None,
+    train=None,
+    bridge=None,
+    dt: float = DEFAULT_DT,
+    free_time: float = DEFAULT_FREE_TIME,
+    n_modes: int | None = None,
 ) -> Record:
-    """One point of the interaction map: vehicle model c over `alphas` and model a at
-    alpha = 1 (or, with moving=True, the moving load over `alphas`: it depends on gamma
-    only). Variables on (model, alpha): a_max, daf_u, a_deck_max (NaN where not run)."""
+    """One point of the interaction map at (kappa, gamma) (None keeps the train's own):
+    vehicle model c over `alphas` and model a at alpha = 1 (or, with moving=True, the moving
+    load over `alphas`: it depends on gamma only). Variables on (model, alpha): a_max, daf_u,
+    a_deck_max (NaN where not run)."""
     from trainbridge.io import _var
     from trainbridge.simulation import resolve
     from trainbridge.version import __version__
@@ -197,16 +195,17 @@ def map_job(
     runs = {"moving": alphas} if moving else {"a": np.array([1.0]), "c": alphas}
     if not np.any(np.isclose(alphas, 1.0, rtol=0, atol=1e-9)):
         raise InputError("the alpha grid of a map must hold alpha = 1")
+    params = SimulationParameters(model="moving", alpha=1.0, kappa=kappa, gamma=gamma,
+                                  zeta=zeta, dt=dt, free_time=free_time,
+                                  n_modes=n_modes)  # fmt: skip
+    case = resolve(params, train, bridge)  # the same for every model
     shape = (len(runs), alphas.size)
     data = {k: np.full(shape, np.nan) for k in ("a_max", "daf_u", "a_deck_max")}
     for m, (model, own) in enumerate(runs.items()):
-        out = map_point(model, kappa, gamma, own, **options)
+        out = map_point(model, case, own, dt, free_time)
         where = np.searchsorted(alphas, own - 1e-12)
         for key in data:
             data[key][m, where] = out[key]
-    train, bridge = options.get("train"), options.get("bridge")
-    case = resolve(SimulationParameters(model="moving", alpha=1.0, kappa=kappa, gamma=gamma),
-                   train, bridge)  # fmt: skip
     units = {
         "a_max": ("m s-2", "maximum absolute filtered mid-span acceleration"),
         "daf_u": ("1", "dynamic amplification factor of mid-span displacement"),
