@@ -113,12 +113,9 @@ class Check:
         every 5 km/h and every 1 km/h within +-5 % of f_n D / i (modes up to the cut-off)."""
         if model == "moving":
             return eurocode.design_speeds(self.line_speed_kmh, step=MOVING_STEP)
-        n = bridge.default_n_modes()
-        freqs = bridge.frequencies(n)
-        freqs = freqs[freqs <= bridge.cutoff_frequency * (1 + 1e-12)]
-        length = train.critical_speed(bridge) / bridge.f1
-        return eurocode.design_speeds(self.line_speed_kmh, eurocode.resonance_speeds(freqs, length),
-                                      step=VEHICLE_STEP, fine_step=FINE_STEP)  # fmt: skip
+        resonances = eurocode.bridge_resonance_speeds(bridge, train.characteristic_length)
+        return eurocode.design_speeds(self.line_speed_kmh, resonances, step=VEHICLE_STEP,
+                                      fine_step=FINE_STEP)  # fmt: skip
 
 
 def load_check(path: str | Path) -> Check:

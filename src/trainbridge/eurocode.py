@@ -128,20 +128,24 @@ def resonance_speeds(frequencies: np.ndarray, length: float, orders: int = 4) ->
     return np.unique((f * length / np.arange(1, orders + 1)[None, :]).reshape(-1))
 
 
-def design_speeds(
-    line_speed_kmh: float,
+def bridge_resonance_speeds(bridge, length: float, orders: int = 4) -> np.ndarray:
+    """resonance_speeds (m/s) of every mode of `bridge` up to its cut-off frequency
+    (EN 1991-2 6.4.6.5), for axle groups `length` m apart."""
+    freqs = bridge.frequencies(bridge.default_n_modes())
+    return resonance_speeds(freqs[freqs <= bridge.cutoff_frequency * (1 + 1e-12)], length,
+                            orders)  # fmt: skip
+
+
+def speed_grid(
+    low: float,
+    high: float,
     resonances: np.ndarray | None = None,
     step: float = 5.0,
     fine_step: float = 1.0,
     band: float = 0.05,
 ) -> np.ndarray:
-    """Speeds (km/h) of a check: from 40 m/s to 1.2 x the maximum line speed every `step`
-    km/h, and every `fine_step` within +-band of each resonance speed (m/s) in that range."""
-    low, high = 3.6 * LOWEST_SPEED, SPEED_FACTOR * line_speed_kmh
-    if not (math.isfinite(line_speed_kmh) and high > low):
-        raise InputError(f"'line_speed_kmh' must be above {low / SPEED_FACTOR:g} km/h (the "
-                         f"check runs from 40 m/s to 1.2 x the line speed), got "
-                         f"{line_speed_kmh!r}")  # fmt: skip
+    """Speeds (km/h) from `low` to `high` every `step` km/h (`high` included), and every
+    `fine_step` within +-band of each resonance speed (m/s) in that range."""
     speeds = [np.arange(low, high + 1e-9, step), [high]]
     for v in 3.6 * np.asarray(resonances if resonances is not None else [], dtype=float):
         a, b = max(low, v * (1 - band)), min(high, v * (1 + band))
@@ -149,6 +153,22 @@ def design_speeds(
             speeds.append(np.arange(math.floor(a), math.ceil(b) + 1e-9, fine_step))
     out = np.unique(np.round(np.concatenate(speeds), 6))
     return out[(out >= low - 1e-9) & (out <= high + 1e-9)]
+
+
+def design_speeds(
+    line_speed_kmh: float,
+    resonances: np.ndarray | None = None,
+    step: float = 5.0,
+    fine_step: float = 1.0,
+    band: float = 0.05,
+) -> np.ndarray:
+    """Speeds (km/h) of a check: `speed_grid` from 40 m/s to 1.2 x the maximum line speed."""
+    low, high = 3.6 * LOWEST_SPEED, SPEED_FACTOR * line_speed_kmh
+    if not (math.isfinite(line_speed_kmh) and high > low):
+        raise InputError(f"'line_speed_kmh' must be above {low / SPEED_FACTOR:g} km/h (the "
+                         f"check runs from 40 m/s to 1.2 x the line speed), got "
+                         f"{line_speed_kmh!r}")  # fmt: skip
+    return speed_grid(low, high, resonances, step, fine_step, band)
 
 
 def comfort_level(acceleration: float) -> str:

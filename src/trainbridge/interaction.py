@@ -296,20 +296,11 @@ def damping_speeds(span: float, band: str, train="etr500y", low: float = 140.0,
     """Speeds (km/h) of the damping study: every 5 km/h from 140 to 420 km/h and every 1 km/h
     within +-5 % of f_n d / i (modes up to the cut-off, i = 1 .. 4), as in a check."""
     from trainbridge.catalogue import load_train
-    from trainbridge.eurocode import resonance_speeds
+    from trainbridge.eurocode import bridge_resonance_speeds, speed_grid
 
-    bridge = family_bridge(span, band)
     train = load_train(train) if isinstance(train, str) else train
-    freqs = bridge.frequencies(bridge.default_n_modes())
-    res = 3.6 * resonance_speeds(freqs[freqs <= bridge.cutoff_frequency * (1 + 1e-12)],
-                                 train.characteristic_length)  # fmt: skip
-    speeds = [np.arange(low, high + 1e-9, 5.0)]
-    for v in res:
-        a, b = max(low, 0.95 * v), min(high, 1.05 * v)
-        if a < b:
-            speeds.append(np.arange(math.floor(a), math.ceil(b) + 1e-9, 1.0))
-    out = np.unique(np.round(np.concatenate(speeds), 6))
-    return out[(out >= low) & (out <= high)]
+    resonances = bridge_resonance_speeds(family_bridge(span, band), train.characteristic_length)
+    return speed_grid(low, high, resonances, step=5.0, fine_step=1.0)
 
 
 # --- aggregation (workflow: rules aggregate_map and aggregate_damping)
