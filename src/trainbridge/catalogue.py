@@ -114,6 +114,12 @@ def names(spec: str) -> list[str]:
     return out
 
 
+def train_label(spec: str | Path) -> str:
+    """How a train is named in results: its catalogue name, or a file's stem."""
+    path = Path(spec)
+    return path.stem if path.suffix else str(spec)
+
+
 def load_train(spec: str | Path):
     """A train from a catalogue name (etr500y, hslm-a1 ... hslm-a10) or a file: vehicle
     data (YAML with `vehicles:`) or axle loads (YAML with `axles:`, or CSV)."""

@@ -33,7 +33,7 @@ from trainbridge import damping as damping_rules
 from trainbridge import eurocode
 from trainbridge._fields import as_number, load_yaml
 from trainbridge.bridge import BridgeBase, load_bridge
-from trainbridge.catalogue import AxleTrain, load_train, names
+from trainbridge.catalogue import AxleTrain, load_train, names, train_label
 from trainbridge.errors import InputError
 from trainbridge.loadmodels import MODELS
 from trainbridge.train import Train
@@ -97,7 +97,7 @@ class Check:
     @property
     def train_specs(self) -> dict[str, str]:
         """Train label (catalogue name or file stem) -> what load_train reads."""
-        return {(Path(t).stem if Path(t).suffix else t): t for t in names(",".join(self.trains))}
+        return {train_label(t): t for t in names(",".join(self.trains))}
 
     @property
     def train_labels(self) -> tuple[str, ...]:
@@ -395,6 +395,18 @@ def governing_passage(check: Check, row: dict[str, Any]) -> xr.Dataset:
     ds.attrs.update({"check": check.name, "variant": row["variant"],
                      "governs": row["criterion"]})  # fmt: skip
     return ds
+
+
+def read_envelopes(paths) -> dict[tuple[str, str], xr.Dataset]:
+    """Envelope files results/checks/<name>/envelopes/<variant>/<train>.nc, loaded, by
+    (variant, train)."""
+    from trainbridge.io import open_result
+
+    out = {}
+    for path in paths:
+        with open_result(path) as ds:
+            out[(Path(path).parent.name, Path(path).stem)] = ds.load()
+    return out
 
 
 def read_summary(path: str | Path) -> list[dict[str, Any]]:

@@ -110,6 +110,11 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _nc_out(path: str) -> None:
+    if not path.endswith(".nc"):
+        raise InputError(f"'--out' must name a .nc file, got '{path}'")
+
+
 def _attrs(pairs: list[str]) -> dict[str, str]:
     out = {}
     for pair in pairs:
@@ -129,8 +134,7 @@ def _simulate(args: argparse.Namespace) -> None:
     from trainbridge.train import DEFAULT_TRAIN_FILE
 
     models = args.model.split(",")
-    if not args.out.endswith(".nc"):
-        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    _nc_out(args.out)
     if len(models) > 1 and args.vehicle_dofs:
         raise InputError("'--vehicle-dofs' needs a single '--model'")
     extra = _attrs(args.attr)
@@ -172,8 +176,7 @@ def _envelope(args: argparse.Namespace) -> None:
     from trainbridge.envelope import _stderr, envelope_record, summary_table
     from trainbridge.io import write_record
 
-    if not args.out.endswith(".nc"):
-        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    _nc_out(args.out)
     record = envelope_record(args.bridge, args.train, args.speed_kmh, args.model,
                              zeta=args.zeta, n_modes=args.n_modes, method=args.method,
                              threads=args.threads, progress=_stderr)  # fmt: skip
@@ -191,8 +194,8 @@ def _check(args: argparse.Namespace) -> None:
     one = (args.variant, args.train, args.out)
     if any(one) and not all(one):
         raise InputError("one check job needs '--variant', '--train' and '--out' together")
-    if args.out and not args.out.endswith(".nc"):
-        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    if args.out:
+        _nc_out(args.out)
     if all(one):
         check.bridge(args.variant), check.train(args.train)  # names checked before the work
         write_record(checks.envelope_job(check, args.variant, args.train, args.threads,
@@ -219,8 +222,7 @@ def _map_point(args: argparse.Namespace) -> None:
     from trainbridge.io import write_record
     from trainbridge.parameters import DEFAULT_DT, DEFAULT_FREE_TIME
 
-    if not args.out.endswith(".nc"):
-        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    _nc_out(args.out)
     try:
         alphas = [float(a) for a in args.alpha.split(",")]
     except ValueError:
@@ -241,8 +243,7 @@ def _added_damping(args: argparse.Namespace) -> None:
         raise InputError(f"'--band' must be one of {', '.join(BANDS)}, got '{args.band}'")
     if args.model not in MODELS[1:]:
         raise InputError(f"'--model' must be one of {', '.join(MODELS[1:])}, got '{args.model}'")
-    if not args.out.endswith(".nc"):
-        raise InputError(f"'--out' must name a .nc file, got '{args.out}'")
+    _nc_out(args.out)
     family_bridge(args.span, args.band)  # the span checked before the work
     record = damping_job(args.span, args.band, damping_speeds(args.span, args.band, args.train),
                          args.model, args.train)  # fmt: skip

@@ -39,7 +39,7 @@ import numpy as np
 
 from trainbridge import postprocess
 from trainbridge.bridge import DEFAULT_BRIDGE_FILE, BridgeBase, load_bridge
-from trainbridge.catalogue import AxleTrain, load_train, names
+from trainbridge.catalogue import AxleTrain, load_train, names, train_label
 from trainbridge.errors import InputError
 from trainbridge.io import Record
 from trainbridge.loadmodels import MODELS, assemble
@@ -361,7 +361,7 @@ def _trains(trains) -> list[tuple[str, Train | AxleTrain]]:
             out.append((item.name, item))
         else:
             label = str(item)
-            out.append((Path(label).stem if Path(label).suffix else label, load_train(label)))
+            out.append((train_label(label), load_train(label)))
     labels = [label for label, _ in out]
     if not out or len(set(labels)) != len(labels):
         raise InputError(f"trains: give each train once (got {', '.join(labels) or 'none'})")

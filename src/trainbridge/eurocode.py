@@ -23,6 +23,7 @@ import numpy as np
 
 from trainbridge.errors import InputError
 from trainbridge.modal import ModalBasis
+from trainbridge.postprocess import static_influence
 
 #: EN 1990 A2.4.4.2.1(4)P: peak deck acceleration limits (m s-2)
 DECK_ACCELERATION_LIMIT = {"ballasted": 3.5, "direct_fastening": 5.0}
@@ -90,13 +91,6 @@ def enhancement_factor(phi_dyn: float, phi_pp: float, maintenance: str = "carefu
     1 + phi'_dyn + phi'' (eq. 6.16, standard)."""
     _maintenance(maintenance)
     return 1.0 + phi_dyn + (0.5 * phi_pp if maintenance == "careful" else phi_pp)
-
-
-def static_influence(basis: ModalBasis, x: float, s: np.ndarray) -> np.ndarray:
-    """Static deflection at x (m per N) of a unit load at positions s, from the modes:
-    sum_n phi_n(x) phi_n(s) / omega_n^2 (converges as 1/n^4 for a deflection)."""
-    weights = basis.phi(np.array(x)) / basis.omega**2
-    return basis.phi(np.asarray(s, dtype=float)) @ weights
 
 
 def lm71_static_deflection(

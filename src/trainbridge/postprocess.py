@@ -11,6 +11,13 @@ from trainbridge.modal import ModalBasis
 FILTER_ORDER = 4
 
 
+def static_influence(basis: ModalBasis, x: float, s: np.ndarray) -> np.ndarray:
+    """Static deflection at x (m per N) of a unit load at positions s, from the modes:
+    sum_n phi_n(x) phi_n(s) / omega_n^2 (converges as 1/n^4 for a deflection)."""
+    weights = basis.phi(np.array(x)) / basis.omega**2
+    return basis.phi(np.asarray(s, dtype=float)) @ weights
+
+
 def static_deflection(
     basis: ModalBasis,
     axle_offset: np.ndarray,
@@ -24,13 +31,12 @@ def static_deflection(
     the dynamic run, so DAF_u -> 1 as the speed -> 0 exactly. The train front is placed
     on a 0.1 m grid, then every near-maximum is refined to `step` metres.
     """
-    weights = basis.phi(np.array(x)) / basis.omega**2
 
     def deflection(front: np.ndarray) -> np.ndarray:
         positions = front[:, None] - axle_offset[None, :]  # (n_pos, n_axle)
         on = (positions >= 0.0) & (positions <= basis.length)  # only axles on the deck load it
         influence = np.zeros(positions.shape)
-        influence[on] = basis.phi(positions[on]) @ weights
+        influence[on] = static_influence(basis, x, positions[on])
         return influence @ axle_load
 
     coarse = 0.1

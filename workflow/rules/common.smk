@@ -50,7 +50,10 @@ def _tags(files, default):
 
 def _bridge_files(path):
     """A bridge file and, for imported modes, the data file it names."""
-    data_file = getattr(BRIDGES[path], "data_file", "")
+    from trainbridge.bridge import load_bridge
+
+    bridge = BRIDGES[path] if path in BRIDGES else load_bridge(path)
+    data_file = getattr(bridge, "data_file", "")
     return [path, data_file] if data_file else [path]
 
 
@@ -435,11 +438,11 @@ CHECK_OUTPUTS = [
 
 def _check_inputs_of(check):
     """A check's input files: the check file, its bridge (and modes data), train files."""
-    bridge = BRIDGES.get(check.bridge_file) or check.base_bridge()
-    data_file = getattr(bridge, "data_file", "")
     trains = [t for t in check.train_specs.values() if Path(t).suffix]
-    return {"check": check.path,
-            "files": sorted({check.bridge_file, *([data_file] if data_file else []), *trains})}  # fmt: skip
+    return {
+        "check": check.path,
+        "files": sorted({*_bridge_files(check.bridge_file), *trains}),
+    }
 
 
 CHECK_FILES = {name: _check_inputs_of(c) for name, c in CHECKS.items()}

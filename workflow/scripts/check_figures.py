@@ -20,14 +20,6 @@ from trainbridge.io import open_result
 VARIANT_STYLE = {"lower": "-", "nominal": "-", "upper": ":"}
 
 
-def _envelopes(paths):
-    out = {}
-    for path in paths:
-        with open_result(path) as ds:
-            out[(Path(path).parent.name, Path(path).stem)] = ds.load()
-    return out
-
-
 def _colors(labels):
     cmap = plt.get_cmap("viridis")
     hslm = [t for t in labels if t.startswith("hslm")]
@@ -135,7 +127,7 @@ DRAW: dict[str, Callable] = {
 
 def draw(kind, check_file, envelope_files, summary_file, governing, out) -> None:
     check = checks.load_check(check_file)
-    DRAW[kind](check, _envelopes(envelope_files), checks.read_summary(summary_file),
+    DRAW[kind](check, checks.read_envelopes(envelope_files), checks.read_summary(summary_file),
                governing, out)  # fmt: skip
 
 

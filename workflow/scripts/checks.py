@@ -5,16 +5,12 @@ import sys
 from pathlib import Path
 
 from trainbridge import checks
-from trainbridge.io import open_result, write_netcdf
+from trainbridge.io import write_netcdf
 
 
 def main(inputs, output, check_file: str, code_version: str) -> None:
     check = checks.load_check(check_file)
-    envelopes = {}
-    for path in inputs.envelopes:
-        variant, train = Path(path).parent.name, Path(path).stem
-        with open_result(path) as ds:
-            envelopes[(variant, train)] = ds.load()
+    envelopes = checks.read_envelopes(inputs.envelopes)
     rows = checks.summary(check, envelopes)
     checks.write_summary(check, rows, Path(output.csv).parent)
     governing = checks.governing_passage(check, rows[0])
