@@ -132,7 +132,7 @@ def test_a_resonating_simple_span_gets_a_hogging_row_at_mid_span(tmp_path):
     # the deck's own weight, 0.9 x 15 t/m x g x L^2 / 8, keeps the total sagging: INFO
     assert len(hog) == 1 and hog[0]["verdict"] == "INFO"
     dead = 0.9 * 15000 * 9.81 * 20.0**2 / 8
-    assert f"({(dead - hog[0]['value']) / 1e3:.0f} kN m left of the other sign)" in hog[0][
+    assert f"({(dead - hog[0]['value']) / 1e3:.0f} kN m short of reversing)" in hog[0][
         "criterion"]  # fmt: skip
     assert hog[0]["train"] == "hslm-a3" and hog[0]["variant"] == "lower"
     assert hog[0]["speed_kmh"] == pytest.approx(228.0, abs=4.0)
@@ -467,3 +467,30 @@ def test_an_envelope_file_holds_the_support_reactions_with_units(tmp_path):
     ):
         assert ds[name].attrs["units"] == "N", name
     assert list(ds.support_x.values) == [0.0, 15.0]
+
+
+def test_the_interaction_row_names_the_trains_it_holds(tmp_path):
+    """Before: 'peak deck acceleration with interaction (vehicle model c)' 1.29 m/s² below
+    the FAIL row's 4.98 read as "with interaction it passes"; it holds the ETR500Y alone
+    (HSLM has no vehicles). Now the row names its trains and their moving-load peak."""
+    check, envelopes, rows = _check(tmp_path, SHORT, trains=["hslm-a1", "etr500y"],
+                                    vehicle_model="c", line_speed_kmh=160,
+                                    max_speed_kmh=200)  # fmt: skip
+    (row,) = [r for r in rows if r["criterion"].startswith("peak deck acceleration with")]
+    assert row["train"] == "etr500y" and "of etr500y only" in row["criterion"]
+    design = checks.verdicts.at_design_speeds(check, envelopes)  # as the rows read them
+    moving = max(float(design[(v, "etr500y")]["a_deck_max"].sel(model="moving").max())
+                 for v in check.variants)  # fmt: skip
+    assert f"{moving:.3g} m/s² as moving loads" in row["criterion"]
+
+
+def test_a_lower_bound_speed_reads_as_one_in_the_tables():
+    """Before: '>= 300 km/h' in the criterion, '300.000 km/h' and a margin '16.7 %' as if
+    exact in the value cells."""
+    from trainbridge.eurocode.report import display_value
+
+    text = "maximum permissible line speed by x: >= 300 km/h (the top of the scan)"
+    assert display_value(300.0, "km h-1", text) == ">= 300 km/h"
+    assert display_value(194.0, "km h-1", "... : 194 km/h (set by ...)") == "194 km/h"
+    assert display_value(4.9774, "m s-2") == "4.977 m/s²"
+    assert display_value(math.nan, "N") == "—"

@@ -3,6 +3,7 @@ of every row at once, plausibility warnings, a row's own trains and deck type, h
 counts and figures, the line summary's columns. Each test failed on dcd18b9."""
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -154,6 +155,19 @@ def test_a_line_name_that_cannot_name_its_folder_is_one_line(tmp_path, capsys):
     assert "'my line'" in err and not (tmp_path / "out").exists()
 
 
+def test_direct_fastening_reads_as_a_check_file_spells_it_and_a_typo_gets_a_guess(tmp_path):
+    rows = [["D1", "1", "20", "simply_supported", "12000", "5.5", "steel_composite",
+             "direct_fastening", "", ""]]  # fmt: skip
+    (row,) = read_inventory(_plain(tmp_path, rows))
+    assert check_of(read_line(_line(tmp_path), quiet=True), row).track == "direct_fastening"
+    path = tmp_path / "typo.csv"
+    path.write_text(",".join(HEADER).replace("mass_per_length_kg_m", "mass_per_lenght_kg_m")
+                    + "\n")  # fmt: skip
+    with pytest.raises(InputError) as err:
+        read_inventory(path)
+    assert "mass_per_lenght_kg_m (did you mean mass_per_length_kg_m?)" in str(err.value)
+
+
 def test_a_short_span_with_hslm_a_only_is_refused_before_any_job(tmp_path):
     rows = [ROWS[0], ["S5", "2", "5", "simply_supported", "8000", "22.5", "filler_beam",
                       "ballasted", "", ""]]  # fmt: skip
@@ -274,6 +288,17 @@ def test_a_lines_summary_has_its_warnings_simplifications_and_set_by(tmp_path):
     assert c["speed_by_figure_6_9"] == sum(
         r["permissible_by"] == "EN 1991-2 Figure 6.9 note (6)" for r in out
     )
+    # every table row has the header's 12 cells: a '|' inside a cell is escaped (before, a
+    # bridge's second warning, e.g. its uplift, fell off the rendered table)
+    table = [t for t in md.splitlines() if t.startswith("| [")]
+    assert len(table) == 2
+    assert all(len(re.findall(r"(?<!\\)\|", t)) == 13 for t in table), table
+    for r in out:  # the dynamic analysis's own speed beside an exemption of Figure 6.9
+        if r["permissible_by"] == "EN 1991-2 Figure 6.9 note (6)":
+            assert r["dynamic_permissible_kmh"] < r["permissible_kmh"] == 200.0
+            assert f"the dynamic analysis: {r['dynamic_permissible_kmh']:g} km/h" in md
+        else:
+            assert r["dynamic_permissible_kmh"] == r["permissible_kmh"]
     book = pd.read_excel(tmp_path / "summary.xlsx", sheet_name=None)
     assert set(book) == {"line", "bridge rows", "permissible speeds"}
     assert list(book["line"]["id"]) == ["A1", "A9"]
@@ -281,3 +306,14 @@ def test_a_lines_summary_has_its_warnings_simplifications_and_set_by(tmp_path):
         len(checks.read_summary(tmp_path / "bridges" / i / "summary.csv")) for i in ("A1", "A9")
     )
     assert np.isfinite(book["line"]["margin_pct"]).all()
+
+
+def test_an_exemptions_set_by_says_when_the_dynamic_analysis_allows_no_speed():
+    from trainbridge.eurocode.line.summary import set_by_text
+
+    row = {"permissible_by": "EN 1991-2 Figure 6.9 note (6)", "permissible_train": "hslm-a2",
+           "dynamic_permissible_kmh": math.nan, "dynamic_permissible_bound": "none"}  # fmt: skip
+    text = set_by_text(row)
+    assert "none km/h" not in text and "fails at the lowest scanned" in text
+    row |= {"dynamic_permissible_kmh": 145.0, "dynamic_permissible_bound": "exact"}
+    assert "the dynamic analysis: 145 km/h, hslm-a2" in set_by_text(row)

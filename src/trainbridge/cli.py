@@ -590,7 +590,9 @@ def _screen(args: argparse.Namespace) -> None:
 
     from trainbridge.eurocode.line import read_line
 
-    line = read_line(args.line)  # every row checked here first: one clear error, warnings
+    # every row checked here first (one clear error); its warnings are the workflow's to
+    # print (it reads the line again: printed here too, each came twice)
+    line = read_line(args.line, quiet=True)
     cmd = screen_command(args.line, args.out_dir, args.cores, args.profile, args.dry_run)
     out = Path(args.out_dir).resolve() / "lines" / line.name
     print(f"screening line '{line.name}' ({len(line.rows)} bridges, {line.inventory}) -> {out}",

@@ -76,13 +76,10 @@ def read_csv_rows(path: str | Path) -> list[dict[str, str]]:
 
 def _display(r: dict[str, str]) -> dict[str, Any]:
     """A summary row for a table: the CSV's text in data-value, a scaled figure shown."""
-    from trainbridge.eurocode.report import UNITS
+    from trainbridge.eurocode.report import display_value
 
-    scale, unit = UNITS.get(r["unit"], (1.0, r["unit"]))
-
-    def shown(text: str) -> str:
-        v = float(text) if text else math.nan
-        return "—" if not math.isfinite(v) else f"{scale * v:.3f} {unit}"
+    def shown(text: str, criterion: str = "") -> str:
+        return display_value(float(text) if text else math.nan, r["unit"], criterion)
 
     margin = float(r["margin"]) if r["margin"] else math.nan
     parts = [r[k] for k in ("train", "model") if r[k] and r[k] != "all"]
@@ -92,8 +89,10 @@ def _display(r: dict[str, str]) -> dict[str, Any]:
     if r["variant"] and r["variant"] != "all":
         parts.append(f"mass {r['variant']}")
     return {**r, "value_csv": r["value"], "limit_csv": r["limit"],
-            "value_text": shown(r["value"]), "limit_text": shown(r["limit"]),
-            "margin_text": "—" if not math.isfinite(margin) else f"{100 * margin:.1f} %",
+            "value_text": shown(r["value"], r["criterion"]), "limit_text": shown(r["limit"]),
+            "margin_text": "—" if not math.isfinite(margin) else (
+                ">= " if shown(r["value"], r["criterion"]).startswith(">= ") else ""
+            ) + f"{100 * margin:.1f} %",
             "governing": ", ".join(parts) or "—"}  # fmt: skip
 
 
@@ -223,8 +222,8 @@ def write_check_report(check: Check, folder: str | Path, command: str | None = N
 LINE_TABLE = (("id", "id", False), ("chainage_km", "km", True), ("spans_m", "spans (m)", False),
               ("support", "support", False), ("f1_hz", "f1 (Hz)", True),
               ("dynamic_analysis", "dynamic analysis", False), ("verdict", "verdict", False),
-              ("governing", "governing criterion", False), ("margin_pct", "margin (%)", True),
-              ("permissible_kmh", "permissible (km/h)", True),
+              ("governing", "governing criterion", False), ("value", "value / limit", True),
+              ("margin_pct", "margin (%)", True), ("permissible_kmh", "permissible (km/h)", True),
               ("permissible_by", "set by", False), ("warnings", "warnings", True),
               ("method", "method", False))  # fmt: skip
 
@@ -233,6 +232,7 @@ def line_report(line: Line, folder: str | Path, command: str,
                 figure_files: dict[str, str | Path]) -> str:  # fmt: skip
     """The HTML of a line's report from its summary.csv and figures (kind -> PNG)."""
     from trainbridge.eurocode.line import line_counts, read_line_summary
+    from trainbridge.eurocode.line.summary import set_by_text, speed_text, value_limit_text
     from trainbridge.provenance import provenance, sha256
 
     folder = Path(folder)
@@ -244,17 +244,21 @@ def line_report(line: Line, folder: str | Path, command: str,
         for key, _, _ in LINE_TABLE:
             value = r[key]
             if key == "permissible_kmh":
-                text = (
-                    "none"
-                    if not math.isfinite(value)
-                    else (f">= {value:g}" if r["permissible_bound"] == "at least" else f"{value:g}")
-                )
+                text = speed_text(value, r["permissible_bound"])
+            elif key == "permissible_by":
+                text = set_by_text(r)
+            elif key == "value":
+                text = value_limit_text(r)
+            elif key == "warnings":
+                text = f"{value}: {r['warning_text']}" if value else "0"
             elif key == "governing":
                 text = str(value).split(":")[0]
             elif isinstance(value, float):
                 text = f"{value:.3f}" if key == "chainage_km" else f"{value:.3g}"
             else:
                 text = str(value)
+            if key == "value":  # value / limit: by their ratio (the rows' units differ)
+                value = value / r["limit"] if r["limit"] else math.nan
             sort = (
                 (value if math.isfinite(value) else "-inf") if isinstance(value, float) else value
             )

@@ -29,6 +29,21 @@ def figure_kinds(check: Check) -> list[str]:
 #: unit of a row -> (scale, unit) of the summary's table
 UNITS = {"m": (1e3, "mm"), "m s-2": (1.0, "m/s²"), "N m": (1e-3, "kN m"), "N": (1e-3, "kN"),
          "Hz": (1.0, "Hz"), "km h-1": (1.0, "km/h")}  # fmt: skip
+
+
+def display_value(value: float, unit: str, criterion: str = "") -> str:
+    """A row's value or limit as a reader sees it: scaled to the shown unit (UNITS), a speed
+    in whole km/h, '>= ' before a speed the criterion states as a lower bound (every
+    scanned speed passes), '—' for none."""
+    if not math.isfinite(value):
+        return "—"
+    scale, shown = UNITS.get(unit, (1.0, unit))
+    if unit == "km h-1":
+        bound = ">= " if f">= {value:g} km/h" in criterion else ""
+        return f"{bound}{value:g} {shown}"
+    return f"{scale * value:.3f} {shown}"
+
+
 COLUMNS = ("criterion", "clause", "value", "limit", "unit", "margin", "verdict", "train",
            "variant", "model", "speed_kmh")  # fmt: skip
 
@@ -101,11 +116,12 @@ def summary_markdown(check: Check, rows: list[dict[str, Any]], bridge: BridgeBas
             lines.append(f"| {r['criterion']} | {r['clause']} | — | — | — | {r['verdict']} | "
                          f"{_governing(r)} |")  # fmt: skip
             continue
-        scale, unit = UNITS.get(r["unit"], (1.0, r["unit"]))
-        limit = f"{scale * r['limit']:.3f} {unit}" if math.isfinite(r["limit"]) else "—"
+        value = display_value(r["value"], r["unit"], r["criterion"])
+        limit = display_value(r["limit"], r["unit"])
         margin = f"{100 * r['margin']:.1f} %" if math.isfinite(r["margin"]) else "—"
+        margin = (">= " if value.startswith(">= ") else "") + margin  # of a lower bound
         lines.append(
-            f"| {r['criterion']} | {r['clause']} | {scale * r['value']:.3f} {unit} | "
+            f"| {r['criterion']} | {r['clause']} | {value} | "
             f"{limit} | {margin} | {r['verdict']} | {_governing(r)} |"
         )
     lines += ["", "Margin = 1 - value / limit (for a lower limit and a permissible speed, "

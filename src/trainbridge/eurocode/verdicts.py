@@ -15,6 +15,7 @@ import numpy as np
 from trainbridge.errors import InputError
 from trainbridge.eurocode import rules as eurocode
 from trainbridge.eurocode.checkfile import Check
+from trainbridge.trains import Train
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -47,9 +48,15 @@ def summary(check: Check, envelopes: dict[tuple[str, str], xr.Dataset]) -> list[
                                           "1991-2 6.4.6.1.1: real trains)", limit=limit,
                                           unit="m s-2"), info=True))  # fmt: skip
     if check.runs_vehicles:
+        with_vehicles = [t for t, v in check.loaded_trains.items() if isinstance(v, Train)]
+        moving = _worst({k: v for k, v in envelopes.items() if k[1] in with_vehicles},
+                        "a_deck_max", "moving", dict(limit=limit))  # fmt: skip
+        as_moving = "" if moving is None else f": {moving['value']:.3g} m/s² as moving loads"
         rows.append(_worst(envelopes, "a_deck_max", check.vehicle_model, dict(
             criterion=f"peak deck acceleration with interaction (vehicle model "
-                      f"{check.vehicle_model})",
+                      f"{check.vehicle_model}) of {', '.join(with_vehicles)} only, the trains "
+                      f"with vehicle data{as_moving} (the verdict row: every train as moving "
+                      "loads)",
             clause=f"{DECK_CLAUSE} (information)", limit=limit, unit="m s-2"),
             info=True))  # fmt: skip
     rows.append(_enhancement(check, envelopes))
@@ -344,7 +351,7 @@ def section_rows(check: Check, envelopes) -> list[dict[str, Any]]:
                                      "response only (LM71 and the train's static load make "
                                      "none there; the train's effect alone): "
                                      + (f"the deck's own weight keeps the total's sign there "
-                                        f"({scale * -total:.0f} {u} left of the other sign): "
+                                        f"({scale * -total:.0f} {u} short of reversing): "
                                         "for fatigue and decompression" if keeps else
                                         f"with the deck's own weight the total REVERSES "
                                         f"({scale * total:.0f} {u}): design the section for "

@@ -3,10 +3,10 @@
 Columns (units in the names; docs/workflow.md, "Screen a line"): `id, chainage_km,
 spans_m` (`12.5` or `20;25;20`), `support` (`simply_supported` | `continuous`),
 `mass_per_length_kg_m`, `bending_stiffness_Nm2` and/or `f1_hz`, `damping` (an EN 1991-2
-Table 6.6 deck type or a ratio in %), `track` (`ballasted` | `direct`); optional
-`mass_factor_lower`, `mass_factor_upper`, `deck_type` (the Table 6.6 type a ratio is held
-to) and `trains` (the row's own trains, e.g. `hslm-b:10:3.5` for a short span, separated by
-`;` or `|`).
+Table 6.6 deck type or a ratio in %), `track` (`ballasted` | `direct`, or
+`direct_fastening` as a check file spells it); optional `mass_factor_lower`,
+`mass_factor_upper`, `deck_type` (the Table 6.6 type a ratio is held to) and `trains`
+(the row's own trains, e.g. `hslm-b:10:3.5` for a short span, separated by `;` or `|`).
 
 Read as spreadsheets save them: a CSV with or without a UTF-8 byte-order mark, `,` `;` or
 tab separators and decimal commas (detected, or declared in the line file: `csv:
@@ -22,6 +22,7 @@ the inventory.
 from __future__ import annotations
 
 import csv
+import difflib
 import io
 import json
 import math
@@ -39,7 +40,9 @@ STIFFNESS = ("bending_stiffness_Nm2", "f1_hz")
 OPTIONAL = ("mass_factor_lower", "mass_factor_upper", "deck_type", "trains")
 COLUMNS = ", ".join(REQUIRED + STIFFNESS + OPTIONAL)
 SUPPORTS = ("simply_supported", "continuous")
-TRACKS = {"ballasted": "ballasted", "direct": "direct_fastening"}
+# the inventory's track -> the check file's (direct_fastening as a check file spells it)
+TRACKS = {"ballasted": "ballasted", "direct": "direct_fastening",
+          "direct_fastening": "direct_fastening"}  # fmt: skip
 DECK_TYPES = ("steel_composite", "prestressed_concrete", "reinforced_concrete", "filler_beam")
 DELIMITERS = {",": "comma", ";": "semicolon", "\t": "tab"}
 DECIMALS = (".", ",")
@@ -81,7 +84,7 @@ class BridgeRow:
     bending_stiffness: float | None
     f1: float | None
     damping: str  # a Table 6.6 deck type, or a ratio in % as text
-    track: str  # 'ballasted' or 'direct'
+    track: str  # 'ballasted', 'direct' or 'direct_fastening'
     mass_factor: tuple[float, float] | None = None  # (lower, upper); None: the line's
     deck_type: str = ""  # the Table 6.6 type a ratio is held to ('' unknown)
     trains: tuple[str, ...] = ()  # the row's own trains; (): the line's
@@ -119,7 +122,10 @@ def read_inventory(path: str | Path, dialect: Dialect | None = None,
     extra = [c for c in header if c not in known]
     if missing or extra:
         said = [f"missing column(s) {', '.join(missing)}"] if missing else []
-        said += [f"unknown column(s) {', '.join(extra)}"] if extra else []
+        guesses = {c: difflib.get_close_matches(c, known, n=1) for c in extra}
+        said += ["unknown column(s) " + ", ".join(
+            c + (f" (did you mean {guesses[c][0]}?)" if guesses[c] else "") for c in extra
+        )] if extra else []  # fmt: skip
         raise InputError(f"{where}: {'; '.join(said)} (columns: {COLUMNS}; the header read: "
                          f"{', '.join(header)})")  # fmt: skip
     rows, errors, seen = [], [], {}
@@ -129,8 +135,9 @@ def read_inventory(path: str | Path, dialect: Dialect | None = None,
             continue  # an empty line
         if len(cells) != len(header):
             errors.append(f"line {line_no}: this row has {len(cells)} fields, the header "
-                          f"{len(header)} (a list or a decimal comma not quoted? spans_m "
-                          "takes ';' between spans)")  # fmt: skip
+                          f"{len(header)} (a list or a decimal comma not quoted? quote a "
+                          "field that holds the separator, e.g. spans_m as "
+                          "\"20;25;20\")")  # fmt: skip
             continue
         values = {h: c.strip() for h, c in zip(header, cells, strict=True)}
         row, bad = _row(values, line_no, decimal, trains, train_cache, path.parent)

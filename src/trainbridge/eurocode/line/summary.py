@@ -32,7 +32,8 @@ LINE_COLUMNS = ("id", "chainage_km", "spans_m", "support", "f1_hz", "dynamic_ana
                 "governing", "clause", "value", "limit", "unit", "margin_pct",
                 "governing_train", "governing_variant", "permissible_kmh",
                 "permissible_bound", "permissible_by", "permissible_train",
-                "permissible_variant", "warnings", "warning_text", "simplifications", "method",
+                "permissible_variant", "dynamic_permissible_kmh", "dynamic_permissible_bound",
+                "warnings", "warning_text", "simplifications", "method",
                 "target_speed_kmh")  # fmt: skip
 
 
@@ -54,7 +55,13 @@ def bridge_line_row(line: Line, row: BridgeRow, summary_csv: str | Path,
                      if r["criterion"].startswith("dynamic analysis required:")), "")  # fmt: skip
     needed = decision.split(":")[1].split(";")[0].strip() if decision else "?"
     with open(permissible_csv, newline="") as f:
-        (answer,) = [p for p in csv.DictReader(f) if p["criterion"] == OVERALL]
+        speeds = list(csv.DictReader(f))
+    (answer,) = [p for p in speeds if p["criterion"] == OVERALL]
+    # the dynamic analysis's own answer (its lowest criterion), beside an exemption's
+    dynamic = min(([float(p["v_permissible_kmh"] or "nan"), p["bound"]] for p in speeds
+                   if p["train"] == "all" and p["criterion"] != OVERALL),
+                  key=lambda p: -math.inf if math.isnan(p[0]) else p[0],
+                  default=[math.nan, "none"])  # fmt: skip
     warnings = [_short(r["criterion"]) for r in rows if r["verdict"] == "WARN"]
     warnings += [_short(w) for w in row.warnings]
     bridge = bridge_of(row)
@@ -83,8 +90,10 @@ def bridge_line_row(line: Line, row: BridgeRow, summary_csv: str | Path,
         "permissible_by": answer["set_by"],
         "permissible_train": answer["train"],
         "permissible_variant": answer["variant"],
+        "dynamic_permissible_kmh": dynamic[0],
+        "dynamic_permissible_bound": dynamic[1],
         "warnings": len(warnings),
-        "warning_text": " | ".join(warnings),
+        "warning_text": "; ".join(warnings),
         "simplifications": "; ".join(simplifications(row, bridge)),
         "method": _method(rows),
         "target_speed_kmh": line.settings["target_speed_kmh"],
@@ -152,7 +161,7 @@ def read_line_summary(summary_csv: str | Path) -> list[dict[str, Any]]:
         rows = list(csv.DictReader(f))
     for r in rows:
         for key in ("chainage_km", "margin_pct", "permissible_kmh", "target_speed_kmh", "f1_hz",
-                    "value", "limit"):  # fmt: skip
+                    "value", "limit", "dynamic_permissible_kmh"):  # fmt: skip
             r[key] = float(r[key]) if r[key] else math.nan
         for key in ("warnings", "checked", "failed", "not_checked"):
             r[key] = int(r[key])
@@ -171,18 +180,42 @@ def line_summary(line: Line, folder: str | Path) -> list[dict[str, Any]]:
     return out
 
 
-def _speed_text(r: dict[str, Any]) -> str:
-    v = r["permissible_kmh"]
+def speed_text(v: float, bound: str) -> str:
+    """A permissible speed (km/h) as the tables show it: 'none', '>= V' or 'V'."""
     if not math.isfinite(v):
         return "none"
-    return f">= {v:g}" if r["permissible_bound"] == "at least" else f"{v:g}"
+    return f">= {v:g}" if bound == "at least" else f"{v:g}"
+
+
+def set_by_text(r: dict[str, Any]) -> str:
+    """What set a bridge's permissible speed: the criterion and train; for an exemption by
+    Figure 6.9 note (6), which no train sets, the dynamic analysis's own speed beside it."""
+    if r["permissible_by"].startswith(EXEMPTION):
+        own = speed_text(r["dynamic_permissible_kmh"], r["dynamic_permissible_bound"])
+        own = "no speed, it fails at the lowest scanned" if own == "none" else f"{own} km/h"
+        return (f"{r['permissible_by']} (the dynamic analysis: {own}, "
+                f"{r['permissible_train']}, for information)")  # fmt: skip
+    return r["permissible_by"] + (f", {r['permissible_train']}" if r["permissible_train"]
+                                  else "")  # fmt: skip
+
+
+def value_limit_text(r: dict[str, Any]) -> str:
+    """The governing value against its limit, in the unit a reader reads (report.UNITS)."""
+    from trainbridge.eurocode.report import UNITS
+
+    scale, unit = UNITS.get(r["unit"], (1.0, r["unit"]))
+    return f"{scale * r['value']:.3g} / {scale * r['limit']:.3g} {unit}"
+
+
+def _md(text: str) -> str:
+    """Text for a Markdown table cell (a '|' would end the cell)."""
+    return str(text).replace("|", "\\|")
 
 
 def line_markdown(line: Line, rows: list[dict[str, Any]], figures: bool = True) -> str:
     """The line's summary page: the counts (`line_counts`), then one row per bridge (its
     verdict, governing criterion with value and limit, margin in %, the permissible line
     speed and what sets it, warnings, a link to its own summary and figure)."""
-    from trainbridge.eurocode.report import UNITS
 
     s = line.settings
     c = line_counts(line, rows)
@@ -218,20 +251,18 @@ def line_markdown(line: Line, rows: list[dict[str, Any]], figures: bool = True) 
         "|---|---:|---|---:|---|---|---|---:|---:|---:|---|---|",
     ]  # fmt: skip
     for r in rows:
-        scale, unit = UNITS.get(r["unit"], (1.0, r["unit"]))
         link = f"[{r['id']}](bridges/{r['id']}/summary.md)"
         if figures:
             link += f" ([fig.](bridges/{r['id']}/{BRIDGE_FIGURE}))"
         verdict = r["verdict"] + ("" if r["dynamic_verdict"] == r["verdict"] else
                                   f" (dynamic: {r['dynamic_verdict'].split(' (')[0]})")  # fmt: skip
-        by = r["permissible_by"] + (f", {r['permissible_train']}" if r["permissible_train"]
-                                    else "")  # fmt: skip
+        warnings = f"{r['warnings']}: {r['warning_text']}" if r["warnings"] else ""
         out.append(
             f"| {link} | {r['chainage_km']:.3f} | {r['spans_m']} | {r['f1_hz']:.2f} | "
-            f"{r['dynamic_analysis']} | {verdict} | {r['governing'].split(':')[0]} | "
-            f"{scale * r['value']:.3g} / {scale * r['limit']:.3g} {unit} | "
-            f"{r['margin_pct']:+.1f} % | {_speed_text(r)} | {by} | "
-            f"{r['warnings'] or ''}{': ' + r['warning_text'] if r['warnings'] else ''} |"
+            f"{r['dynamic_analysis']} | {_md(verdict)} | {_md(r['governing'].split(':')[0])} | "
+            f"{value_limit_text(r)} | {r['margin_pct']:+.1f} % | "
+            f"{speed_text(r['permissible_kmh'], r['permissible_bound'])} | "
+            f"{_md(set_by_text(r))} | {_md(warnings)} |"
         )
     return "\n".join(out) + "\n"
 
