@@ -59,6 +59,7 @@ from trainbridge.sections import (
     table_length,
 )
 from trainbridge.sections import VARIABLES as SECTION_VARIABLES
+from trainbridge.signatures import METHODS as ESTIMATES  # DER, LIR: a simple span's first mode
 from trainbridge.simulation import check_dt, passage_steps
 from trainbridge.track import LoadDistribution, distributed
 from trainbridge.trains import AxleTrain, Train, load_train, names, train_label
@@ -74,9 +75,7 @@ LOAD_TABLE_STEP = 2 * STATIC_STEP  # 5 mm; the kernel reads the static table at 
 #: Free vibration appended before the fast path's backward filter pass (s): the filter's
 #: memory is a few periods of its cut-off, so the record's end has no edge.
 FILTER_TAIL = 0.25
-METHODS = ("auto", "fast", "newmark", "der", "lir")
-#: The simplified estimates (trainbridge.signatures): a simply supported span's first mode
-ESTIMATES = ("der", "lir")
+METHODS = ("auto", "fast", "newmark", *ESTIMATES)
 VARIABLES = {
     "u_max": ("m", "maximum vertical displacement at the first output point", True),
     "a_max": ("m s-2", "maximum absolute filtered acceleration at the first output point", False),
@@ -552,16 +551,20 @@ def envelope_record(
                    settings, statics)  # fmt: skip
 
 
+def estimates_apply(bridge: BridgeBase) -> bool:
+    """Whether DER and LIR can estimate the bridge: a simply supported uniform span."""
+    return (len(bridge.spans) == 1 and bridge.has_statics
+            and getattr(bridge, "mass_per_length", None) is not None)  # fmt: skip
+
+
 def span_properties(bridge: BridgeBase) -> tuple[float, float]:
     """(length m, mass per length kg/m) of a simply supported uniform span, what DER and
-    LIR need; InputError for any other bridge."""
-    spans = bridge.spans
-    uniform = getattr(bridge, "mass_per_length", None)
-    if len(spans) != 1 or not bridge.has_statics or uniform is None:
+    LIR need; InputError for any other bridge (`estimates_apply`)."""
+    if not estimates_apply(bridge):
         raise InputError(f"bridge '{bridge.name}': DER and LIR estimate a simply supported "
                          "uniform span (model analytic); use the time integration (method "
                          "auto) for this bridge")  # fmt: skip
-    return float(spans[0]), float(uniform)
+    return float(bridge.spans[0]), float(bridge.mass_per_length)
 
 
 def estimate_record(bridge: BridgeBase, train_list, speeds: np.ndarray, method: str,

@@ -64,10 +64,10 @@ def pitch_inertia_source(train: Train) -> str:
              for v in train.vehicles.values()]  # fmt: skip
     if all(a and b for a, b in given):
         return "from the train file"
+    body, bogie = "M2 d^2 / 12", f"M1 (b + {2 * BOGIE_OVERHANG:g} m)^2 / 12"  # pitch_inertias
     if not any(a or b for a, b in given):
-        return (f"estimated (car body M2 d^2 / 12, bogie M1 (b + {2 * BOGIE_OVERHANG:g} m)^2 "
-                "/ 12: the train file gives none)")  # fmt: skip
-    return "from the train file where given, else estimated (M2 d^2 / 12, M1 (b + 1 m)^2 / 12)"
+        return f"estimated (car body {body}, bogie {bogie}: the train file gives none)"
+    return f"from the train file where given, else estimated ({body}, {bogie})"
 
 
 @dataclass(frozen=True)

@@ -151,21 +151,24 @@ class SectionModel:
         m from the bridge's mass per length (trainbridge.bridges, `mass_per_length_at`),
         integrated over the reaction influence lines by the midpoint rule on `points`
         intervals (the influence lines are smooth between the supports)."""
-        length = self.bridge.length
-        s = (np.arange(points) + 0.5) * (length / points)
+        s, weight = self._self_weight(gravity, points)
         reactions, _ = self.bridge.support_reactions(s)
-        weight = self.bridge.mass_per_length_at(s) * gravity * (length / points)
         return weight @ reactions
 
     def self_weight_forces(self, gravity: float = GRAVITY,
                            points: int = 4000) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """Bending moments (N m) and shear forces (N) at every section under the deck's own
         weight m(x) g (as `self_weight_reactions`, the midpoint rule on `points` intervals)."""
+        s, weight = self._self_weight(gravity, points)
+        moment, shear = self.influence(s)
+        return weight @ moment, weight @ shear
+
+    def _self_weight(self, gravity: float, points: int) -> tuple[np.ndarray, np.ndarray]:
+        """The midpoints s (m) of `points` equal intervals of the deck and the weight m(s)
+        g ds (N) of each."""
         length = self.bridge.length
         s = (np.arange(points) + 0.5) * (length / points)
-        moment, shear = self.influence(s)
-        weight = self.bridge.mass_per_length_at(s) * gravity * (length / points)
-        return weight @ moment, weight @ shear
+        return s, self.bridge.mass_per_length_at(s) * gravity * (length / points)
 
     def influence(self, s: np.ndarray, limit: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Static M (N m) and V (N) at every section for a unit downward load at each s

@@ -250,11 +250,17 @@ def input_path(spec: str, folder: Path, where: str, field: str) -> str:
     return beside
 
 
-def refuse_hslm_a_alone(spans: tuple[float, ...], trains, where: str) -> None:
-    """InputError where a simply supported span below 7 m has only HSLM-A trains (EN 1991-2
+def needs_hslm_b(spans: tuple[float, ...], trains) -> bool:
+    """Whether a simply supported span below 7 m has only HSLM-A trains (EN 1991-2
     6.4.6.1.1, Table 6.4 asks for HSLM-B there); `trains`: the train labels."""
-    if (len(spans) == 1 and spans[0] < eurocode.HSLM_A_MIN_SPAN
-            and all(label.startswith("hslm-a") for label in trains)):  # fmt: skip
+    return (len(spans) == 1 and spans[0] < eurocode.HSLM_A_MIN_SPAN
+            and all(label.startswith("hslm-a") for label in trains))  # fmt: skip
+
+
+def refuse_hslm_a_alone(spans: tuple[float, ...], trains, where: str) -> None:
+    """InputError where a simply supported span below 7 m has only HSLM-A trains
+    (`needs_hslm_b`); `trains`: the train labels."""
+    if needs_hslm_b(spans, trains):
         raise InputError(f"{where}: field 'trains': a simply supported span of {spans[0]:g} m "
                          "needs HSLM-B (EN 1991-2 6.4.6.1.1, Table 6.4: N forces of 170 kN at "
                          "a spacing d, from Figure 6.14), whose N and d could not be confirmed "

@@ -15,8 +15,6 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from trainbridge.errors import InputError
 from trainbridge.eurocode.checkfile import Check
 
@@ -32,8 +30,9 @@ OUTCOMES = ("clear pass", "clear fail", "near the limit")
 
 def applies(check: Check) -> bool:
     """DER and LIR estimate a simply supported uniform span only."""
-    bridge = check.base_bridge()
-    return len(bridge.spans) == 1 and getattr(bridge, "mass_per_length", None) is not None
+    from trainbridge.envelope import estimates_apply
+
+    return estimates_apply(check.base_bridge())
 
 
 def margin_of(value: Any, where: str) -> float:
@@ -74,17 +73,12 @@ def estimate_envelopes(check: Check, method: str) -> dict[tuple[str, str], xr.Da
 def classify(check: Check, envelopes, margin: float) -> dict[str, Any]:
     """The first pass's outcome: the largest estimate at the design speeds against the
     limit: 'clear pass', 'clear fail' or 'near the limit', with value, limit and where."""
-    from trainbridge.eurocode.verdicts import at_design_speeds
+    from trainbridge.eurocode.verdicts import _worst, at_design_speeds
 
     limit = check.national_annex.deck_acceleration_limit[check.track]
-    best = (-math.inf, "", "", math.nan)
-    for (variant, label), ds in at_design_speeds(check, envelopes).items():
-        values = ds.a_deck_max.sel(model="moving", train=label).values
-        if np.isfinite(values).any():
-            i = int(np.nanargmax(values))
-            if float(values[i]) > best[0]:
-                best = (float(values[i]), variant, label, float(ds.speed_kmh.values[i]))
-    value, variant, train, speed = best
+    worst = _worst(at_design_speeds(check, envelopes), "a_deck_max", "moving", {"limit": limit})
+    value, variant, train, speed = (-math.inf, "", "", math.nan) if worst is None else (
+        worst["value"], worst["variant"], worst["train"], worst["speed_kmh"])  # fmt: skip
     if value <= (1.0 - margin) * limit:
         outcome = "clear pass"
     elif value >= (1.0 + margin) * limit:
@@ -93,6 +87,13 @@ def classify(check: Check, envelopes, margin: float) -> dict[str, Any]:
         outcome = "near the limit"
     return {"outcome": outcome, "value": value, "limit": limit, "variant": variant,
             "train": train, "speed_kmh": speed, "margin": margin}  # fmt: skip
+
+
+def speed_basis(method: str, margin: float) -> tuple[float, str]:
+    """What an estimate's permissible line speed is read against, (1 - margin) x the limit
+    (the safe reading of an estimate): (that share, its name in the criterion)."""
+    scale = 1.0 - margin
+    return scale, f"{method.upper()} first pass, against {scale:g} x the limit"
 
 
 def first_pass_rows(check: Check, envelopes, method: str, result: dict[str, Any]
@@ -122,10 +123,8 @@ def first_pass_rows(check: Check, envelopes, method: str, result: dict[str, Any]
                               "time integration does: give the line method: time)"),
                  "clause": "EN 1991-2 6.4.6.5(3)", "verdict": v.NOT_CHECKED})  # fmt: skip
     rows += [v.warn_row(note) for note in check.notes] + v.not_checked_rows(check)
-    scale = 1.0 - m
-    return rows + v.permissible_rows(check, envelopes, rows, limit_scale=scale,
-                                     by=f"{name} first pass, against {scale:g} x the "
-                                     "limit")  # fmt: skip
+    scale, by = speed_basis(method, m)
+    return rows + v.permissible_rows(check, envelopes, rows, limit_scale=scale, by=by)
 
 
 def near_row(method: str, result: dict[str, Any]) -> dict[str, Any]:

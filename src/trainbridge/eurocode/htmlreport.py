@@ -76,24 +76,19 @@ def read_csv_rows(path: str | Path) -> list[dict[str, str]]:
 
 def _display(r: dict[str, str]) -> dict[str, Any]:
     """A summary row for a table: the CSV's text in data-value, a scaled figure shown."""
-    from trainbridge.eurocode.report import display_value
+    from trainbridge.eurocode.report import display_value, governing_text
 
     def shown(text: str, criterion: str = "") -> str:
         return display_value(float(text) if text else math.nan, r["unit"], criterion)
 
     margin = float(r["margin"]) if r["margin"] else math.nan
-    parts = [r[k] for k in ("train", "model") if r[k] and r[k] != "all"]
     speed = float(r["speed_kmh"]) if r["speed_kmh"] else math.nan
-    if math.isfinite(speed):
-        parts.append(f"{speed:g} km/h")
-    if r["variant"] and r["variant"] != "all":
-        parts.append(f"mass {r['variant']}")
+    value = shown(r["value"], r["criterion"])
     return {**r, "value_csv": r["value"], "limit_csv": r["limit"],
-            "value_text": shown(r["value"], r["criterion"]), "limit_text": shown(r["limit"]),
+            "value_text": value, "limit_text": shown(r["limit"]),
             "margin_text": "—" if not math.isfinite(margin) else (
-                ">= " if shown(r["value"], r["criterion"]).startswith(">= ") else ""
-            ) + f"{100 * margin:.1f} %",
-            "governing": ", ".join(parts) or "—"}  # fmt: skip
+                ">= " if value.startswith(">= ") else "") + f"{100 * margin:.1f} %",
+            "governing": governing_text({**r, "speed_kmh": speed})}  # fmt: skip
 
 
 def sections(rows: list[dict[str, str]]) -> dict[str, list[dict[str, Any]]]:

@@ -113,11 +113,17 @@ def phi_irregularity(l_phi: float, n0: float, speed: float) -> float:
     return max(0.0, value)
 
 
+def irregularity_share(maintenance: str = "careful") -> float:
+    """The share of phi'' in EN 1991-2 6.4.6.5(3): 1/2 in eq. (6.15) (careful
+    maintenance), 1 in eq. (6.16) (standard)."""
+    _maintenance(maintenance)
+    return 0.5 if maintenance == "careful" else 1.0
+
+
 def enhancement_factor(phi_dyn: float, phi_pp: float, maintenance: str = "careful") -> float:
     """EN 1991-2 6.4.6.5(3): 1 + phi'_dyn + phi''/2 (eq. 6.15, careful maintenance) or
     1 + phi'_dyn + phi'' (eq. 6.16, standard)."""
-    _maintenance(maintenance)
-    return 1.0 + phi_dyn + (0.5 * phi_pp if maintenance == "careful" else phi_pp)
+    return 1.0 + phi_dyn + irregularity_share(maintenance) * phi_pp
 
 
 def lm71_static_deflection(
@@ -125,8 +131,7 @@ def lm71_static_deflection(
 ) -> float:
     """Largest static deflection at x (m, downward) under LM71 x alpha (EN 1991-2 6.3.2):
     `lm71_extreme` of the deflection's influence line from the modes."""
-    grid = np.arange(0.0, basis.length + 0.5 * step, step)
-    return float(lm71_extreme(static_influence(basis, x, grid)[:, None], step, alpha)[0])
+    return reference_static_deflection(basis, x, alpha, False, step)[0]
 
 
 def reference_static_deflection(basis: ModalBasis, x: float, alpha: float, continuous: bool,

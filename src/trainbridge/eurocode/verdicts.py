@@ -173,6 +173,14 @@ def _text_row(criterion: str, clause: str) -> dict[str, Any]:
     return {**warn_row(criterion), "clause": clause, "verdict": "INFO"}
 
 
+def _maintenance_terms(check: Check) -> tuple[float, str, str]:
+    """EN 1991-2 6.4.6.5(3) by the track maintenance: the share of phi'' in eq. (6.15) /
+    (6.16), its name, and the dynamic factor's name (Phi2 careful, Phi3 standard)."""
+    careful = check.track_maintenance == "careful"
+    return (eurocode.irregularity_share(check.track_maintenance),
+            "phi''/2" if careful else "phi''", "Phi2" if careful else "Phi3")  # fmt: skip
+
+
 def deflection_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     """EN 1990 A2.4.4.2.3(1): per span, the largest total vertical deflection under
     Phi x alpha x LM71 (EN 1991-2 6.3.2, 6.4.5), or SW/0 on a continuous deck where it
@@ -185,7 +193,7 @@ def deflection_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     if first is None:
         return []
     phi = first.attrs["dynamic_factor"]
-    name = "Phi2" if check.track_maintenance == "careful" else "Phi3"
+    name = _maintenance_terms(check)[2]
     bridge = check.base_bridge()
     rows = []
     spans = bridge.spans
@@ -241,8 +249,7 @@ def _enhancement(check: Check, envelopes) -> dict[str, Any]:
         if best is None or value / limit > best[0] / best[1]:
             best = (value, limit, variant, label, float(phi_dyn.speed_kmh[i]), ds.attrs)
     value, limit, variant, label, speed, attrs = best
-    pp = "phi''/2" if check.track_maintenance == "careful" else "phi''"
-    phi = "Phi2" if check.track_maintenance == "careful" else "Phi3"
+    _, pp, phi = _maintenance_terms(check)
     load = attrs["reference_u_static_load"]
     row = dict(criterion=f"mid-span displacement (span 1): (1 + phi'_dyn + {pp}) x train "
                          f"against {phi} x alpha x {load} ({phi} = {attrs['dynamic_factor']:.3f}, "
@@ -298,8 +305,7 @@ def section_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     if first is None or "lm71_bending_moment_max" not in first:
         return []
     careful = check.track_maintenance == "careful"
-    pp, phi = ("phi''/2", "Phi2") if careful else ("phi''", "Phi3")
-    share = 0.5 if careful else 1.0
+    share, pp, phi = _maintenance_terms(check)
     n_sec = first.section_label.size
     ref = {(var, s): reference_of(check, first, var, s) for var, *_ in EFFECTS
            for s in range(n_sec)}  # fmt: skip
@@ -381,8 +387,7 @@ def reaction_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     first = next(iter(envelopes.values()), None)
     if first is None or "support_reaction_min" not in first:
         return []
-    share = 0.5 if check.track_maintenance == "careful" else 1.0
-    pp = "phi''/2" if share == 0.5 else "phi''"
+    share, pp, _ = _maintenance_terms(check)
     rows = []
     for j, x in enumerate(first.support_x.values):
         best = None
@@ -498,17 +503,34 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
             out.append({"criterion": criterion, "train": train, "variant": variant,
                         "v_permissible_kmh": v, "factor": factor})  # fmt: skip
         if found:
-            v, train, variant = min(found, key=lambda f: -math.inf if math.isnan(f[0]) else f[0])
+            v, train, variant = lowest_speed(found, lambda f: f[0])
             out.append({"criterion": criterion, "train": "all", "variant": "all",
                         "v_permissible_kmh": v, "factor": factor, "by_train": train,
                         "by_variant": variant})  # fmt: skip
     return out
 
 
+def lowest_speed(items, speed=lambda p: p["v_permissible_kmh"]):
+    """The item of `items` with the lowest permissible speed (km/h, `speed` of it), a NaN
+    speed (none: the lowest design speed fails) below every other; the first of equals."""
+    return min(items, key=lambda p: -math.inf if math.isnan(speed(p)) else speed(p))
+
+
+def speed_bound(check: Check, v: float, factor: float) -> tuple[float, str]:
+    """A permissible speed of `permissible_speeds` (km/h) as a number and its kind: every
+    scanned speed passing (inf), the scan's top / factor in whole km/h, 'at least'; none
+    (NaN), 'none'; else the speed, 'value'."""
+    if math.isinf(v):
+        return math.floor(check.scan_top_kmh / factor + 1e-9), "at least"
+    if math.isnan(v):
+        return math.nan, "none"
+    return v, "value"
+
+
 def permissible_text(check: Check, v: float, factor: float) -> str:
     """A permissible line speed as a reader wants it: a value, a lower bound or 'none'."""
     if math.isinf(v):
-        return f">= {math.floor(check.scan_top_kmh / factor + 1e-9):g} km/h (the top of the scan)"
+        return f">= {speed_bound(check, v, factor)[0]:g} km/h (the top of the scan)"
     if math.isnan(v):
         low = check.national_annex.lowest_speed_kmh
         return f"none (fails at the lowest design speed, {low:g} km/h)"
@@ -552,8 +574,7 @@ def permissible_line_speed(check: Check, rows: list[dict[str, Any]],
             "reason": "no dynamic criterion was evaluated",
             "by": "nothing evaluated",
         }
-    worst = min(overall, key=lambda p: -math.inf if math.isnan(p["v_permissible_kmh"])
-                else p["v_permissible_kmh"])  # fmt: skip
+    worst = lowest_speed(overall)
     v, factor = worst["v_permissible_kmh"], worst["factor"]
     found = {
         **out,
@@ -572,15 +593,14 @@ def permissible_line_speed(check: Check, rows: list[dict[str, Any]],
                         f"analysis required up to {exempt:g} km/h",
                 "reason": f"the dynamic analysis, not required up to {exempt:g} km/h, "
                           f"allows {dyn_text} ({by}): for information"}  # fmt: skip
-    bound = "at least" if math.isinf(v) else ("none" if math.isnan(v) else "value")
-    value = check.scan_top_kmh / factor if math.isinf(v) else v
+    value, bound = speed_bound(check, v, factor)
     reason = f"set by the {by}"
     if math.isfinite(exempt):
         reason += (f"; EN 1991-2 Figure 6.9 note (6) exempts it from a dynamic analysis up "
                    f"to {exempt:g} km/h only")  # fmt: skip
     return {
         **found,
-        "v_kmh": math.floor(value + 1e-9) if bound == "at least" else value,
+        "v_kmh": value,
         "bound": bound,
         "text": dyn_text,
         "reason": reason,

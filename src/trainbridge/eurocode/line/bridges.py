@@ -139,15 +139,8 @@ def run_bridge(check: Check, folder: str | Path, threads: int | None = 1, say=No
             rows = firstpass.first_pass_rows(check, estimates, method, result)
             if envelopes_out is not None:
                 envelopes_out.update(estimates)
-            scale = 1.0 - margin
-            write_summary(
-                check,
-                rows,
-                folder,
-                estimates,
-                scale,
-                f"{method.upper()} first pass, against {scale:g} x the limit",
-            )
+            write_summary(check, rows, folder, estimates,
+                          *firstpass.speed_basis(method, margin))  # fmt: skip
             return rows
         near = firstpass.near_row(method, result)
     envelopes = {}

@@ -344,9 +344,9 @@ def _trains(specs: tuple[str, ...], cache: dict, bad: list[str]):
 def _short_span_message(spans, loaded, own: bool) -> str:
     """The remedy for a simply supported span below 7 m with HSLM-A alone (EN 1991-2
     6.4.6.1.1, Table 6.4: HSLM-B there), '' where the row is fine."""
-    from trainbridge.eurocode.rules import HSLM_A_MIN_SPAN
+    from trainbridge.eurocode.checkfile import needs_hslm_b
 
-    if spans[0] >= HSLM_A_MIN_SPAN or not all(t.startswith("hslm-a") for t in loaded):
+    if not needs_hslm_b(spans[:1], loaded):  # its first span (one, where valid)
         return ""
     whose = "its trains" if own else "the line's trains"
     return (f"field 'spans_m': a simply supported span of {spans[0]:g} m needs HSLM-B (EN 1991-2 "

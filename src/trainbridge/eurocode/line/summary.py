@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from trainbridge.eurocode.line.bridges import bridge_of, simplifications
 from trainbridge.eurocode.rules import STATIC_SPEED_LIMIT
-from trainbridge.eurocode.verdicts import EXEMPTION
+from trainbridge.eurocode.verdicts import EXEMPTION, lowest_speed
 
 if TYPE_CHECKING:
     from trainbridge.eurocode.line.inventory import BridgeRow
@@ -58,10 +58,9 @@ def bridge_line_row(line: Line, row: BridgeRow, summary_csv: str | Path,
         speeds = list(csv.DictReader(f))
     (answer,) = [p for p in speeds if p["criterion"] == OVERALL]
     # the dynamic analysis's own answer (its lowest criterion), beside an exemption's
-    dynamic = min(([float(p["v_permissible_kmh"] or "nan"), p["bound"]] for p in speeds
-                   if p["train"] == "all" and p["criterion"] != OVERALL),
-                  key=lambda p: -math.inf if math.isnan(p[0]) else p[0],
-                  default=[math.nan, "none"])  # fmt: skip
+    criteria = [(float(p["v_permissible_kmh"] or "nan"), p["bound"]) for p in speeds
+                if p["train"] == "all" and p["criterion"] != OVERALL]  # fmt: skip
+    dynamic = lowest_speed(criteria, lambda p: p[0]) if criteria else (math.nan, "none")
     warnings = [_short(r["criterion"]) for r in rows if r["verdict"] == "WARN"]
     warnings += [_short(w) for w in row.warnings]
     bridge = bridge_of(row)
