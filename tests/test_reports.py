@@ -11,7 +11,9 @@ must run."""
 import csv
 import os
 import re
+import shlex
 import shutil
+from html import unescape as html_unescape
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -50,12 +52,12 @@ def check_dir(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def line_dir(tmp_path_factory) -> Path:
-    """A four-bridge line, run as its workflow jobs would be."""
+    """A four-bridge line in a folder with a space, run as its workflow jobs would be."""
     from trainbridge.eurocode.htmlreport import write_line_report
     from trainbridge.eurocode.line import read_line, write_line_summary
     from trainbridge.plots.lines import draw
 
-    root = tmp_path_factory.mktemp("line")
+    root = tmp_path_factory.mktemp("my line")
     rows = (REPO / "config/lines/example.csv").read_text().splitlines()[:5]
     (root / "l.csv").write_text("\n".join(rows) + "\n")
     (root / "l.yaml").write_text(
@@ -138,6 +140,11 @@ def test_a_lines_report_links_every_bridge_to_its_own(line_dir):
     for i in ids:
         assert f'href="bridges/{i}/report.html"' in html
         assert (line_dir / "bridges" / i / "report.html").is_file()
+    # a bridge page's reproduce line runs as it is pasted (before, the folder's space split
+    # the path in two)
+    bridge = (line_dir / "bridges" / ids[0] / "report.html").read_text()
+    command = re.search(r"<dt>reproduce</dt><dd><code>(.*?)</code>", bridge).group(1)
+    assert shlex.split(html_unescape(command))[2] == str(line_dir.parent / "l.yaml")
 
 
 # --- in a real browser

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -505,12 +506,9 @@ def _line(args: argparse.Namespace) -> None:
                          {"png": str(folder / BRIDGE_FIGURE)})  # fmt: skip
     from trainbridge.eurocode.htmlreport import write_check_report
 
-    write_check_report(
-        check,
-        folder,
-        f"trainbridge line {args.line} --bridge {args.bridge} --out-dir {args.out_dir}",
-        {"acceleration": folder / BRIDGE_FIGURE},
-    )
+    command = shlex.join(["trainbridge", "line", args.line, "--bridge", args.bridge,
+                          "--out-dir", args.out_dir])  # fmt: skip
+    write_check_report(check, folder, command, {"acceleration": folder / BRIDGE_FIGURE})
     print(f"{args.bridge}: {verdict_of(rows)['headline']} -> {args.out_dir}")
 
 
