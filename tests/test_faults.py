@@ -140,3 +140,24 @@ def test_damaged_study_file_is_named_before_a_figure(tmp_path):
     with pytest.raises(InputError, match=r"speed\.nc.*delete it"):
         figures.draw("fig03_daf_alpha", {"speed": str(study)}, out, "caption")
     assert not (tmp_path / "f.png").exists()
+
+
+def test_a_workflow_scripts_error_is_in_its_log(tmp_path, monkeypatch):
+    """Snakemake points a failed job at its log: the traceback must be there (it went to the
+    terminal only, leaving an empty log), and the error still raised."""
+    from pathlib import Path
+    from types import SimpleNamespace
+
+    monkeypatch.syspath_prepend(str(Path(__file__).parents[1] / "workflow" / "scripts"))
+    from _helpers import run
+
+    def main(smk):
+        print("drawing")
+        raise KeyError("twist_max")
+
+    log = tmp_path / "job.log"
+    with pytest.raises(KeyError):
+        run(main, SimpleNamespace(log=[str(log)]))
+    text = log.read_text()
+    assert text.startswith("drawing\n") and "Traceback" in text and "KeyError: 'twist_max'" in text
+    assert sys.stderr is sys.__stderr__

@@ -228,6 +228,37 @@ def test_a_two_track_check_names_the_track_and_the_line_and_checks_the_twist(tmp
     assert "governing_track" in ds and ds.a_deck_max_line.sizes["track"] == 2
 
 
+def test_each_figure_of_a_two_track_check_draws_in_a_fresh_interpreter(tmp_path):
+    """The workflow draws each figure in its own process (rule check_figure), where only the
+    plotting module is imported: every kind of a two-track check (lines and twist among them)
+    must draw from the files alone. The twist figure failed this way (a lazily imported
+    module reached as an attribute) while the CLI, which had imported it, drew it."""
+    import subprocess
+    import sys
+
+    import trainbridge.eurocode as checks
+    from trainbridge.io import write_netcdf
+
+    check, envelopes, rows = _two_track_check(tmp_path)
+    files = []
+    for (variant, train), ds in envelopes.items():
+        files.append(tmp_path / "envelopes" / variant / f"{train}.nc")
+        write_netcdf(ds, files[-1])
+    checks.write_summary(check, rows, tmp_path, envelopes)
+    write_netcdf(checks.governing_passage(check, checks.deck_row(rows)), tmp_path / "gov.nc")
+    kinds = checks.figure_kinds(check)
+    assert {"lines", "twist"} <= set(kinds)
+    for kind in kinds:
+        out = {e: str(tmp_path / f"{kind}.{e}") for e in ("pdf", "png")}
+        code = ("import sys; from trainbridge.plots.checks import draw; "
+                f"draw({kind!r}, {str(tmp_path / 'check.yaml')!r}, "
+                f"{[str(f) for f in files]!r}, {str(tmp_path / 'summary.csv')!r}, "
+                f"{str(tmp_path / 'gov.nc')!r}, {out!r})")  # fmt: skip
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        assert done.returncode == 0, f"{kind}: {done.stderr[-2000:]}"
+        assert Path(out["png"]).stat().st_size > 10_000
+
+
 def test_a_check_files_track_count_must_match_the_bridges(tmp_path):
     from trainbridge.errors import InputError
 

@@ -6,16 +6,21 @@ the trainbridge package (trainbridge.aggregate, .tables, .plots, .eurocode, .int
 """
 
 import sys
+import traceback
 from collections.abc import Callable
 from typing import Any
 
 
 def run(main: Callable[[Any], None], smk: Any) -> None:
-    """Call main(smk) with stdout and stderr going to the job's log file."""
+    """Call main(smk) with stdout and stderr going to the job's log file; an error's
+    traceback is written there too (Snakemake points at the log) before it is raised."""
     with open(smk.log[0], "w") as log:
         sys.stdout = sys.stderr = log
         try:
             main(smk)
+        except BaseException:
+            traceback.print_exc(file=log)
+            raise
         finally:
             log.flush()
             sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__

@@ -228,7 +228,7 @@ def draw_twist(check, envelopes, summary, governing, out):
     """A deck with torsion: the deck twist over 3 m along the deck, Phi x alpha x LM71 (each
     track in turn) and the trains' dynamic response (the largest over trains, variants and
     design speeds), against Table A2.7's limit."""
-    from trainbridge.eurocode import rules
+    from trainbridge.eurocode import rules, verdicts
 
     ds0 = next(iter(envelopes.values()))
     phi = ds0.attrs["dynamic_factor"]
@@ -238,7 +238,7 @@ def draw_twist(check, envelopes, summary, governing, out):
     static = phi * np.maximum(ds0.lm71_twist_max.values, -ds0.lm71_twist_min.values)
     ax.plot(x, 1e3 * static, color="black", linewidth=1.2, label=f"Φ × α × LM71, Φ = {phi:.3f}")
     dynamic = np.zeros(x.size)
-    for (_, train), ds in checks.verdicts.at_design_speeds(check, envelopes).items():
+    for (_, train), ds in verdicts.at_design_speeds(check, envelopes).items():
         if "twist_max" in ds:
             both = np.fmax(ds.twist_max.sel(model="moving", train=train).values,
                            -ds.twist_min.sel(model="moving", train=train).values)  # fmt: skip
