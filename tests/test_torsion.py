@@ -3,6 +3,7 @@ checks physics that could be wrong: closed-form frequencies, a centred load's 2-
 the exact modal solution of an eccentric moving load, the twist against a hand formula,
 an independent FE model's modes, and the check's rows."""
 
+import importlib.util
 import math
 from pathlib import Path
 
@@ -136,6 +137,47 @@ def test_an_eccentric_moving_load_at_an_edge_is_bending_plus_torsion():
     assert np.max(np.abs(edge - hand)) < 1e-4 * np.max(np.abs(hand))
     axis = result.modal_displacement @ basis.at(0.0).phi(np.array([L / 3]))[0]
     assert np.max(np.abs(edge)) > 1.1 * np.max(np.abs(axis))
+
+
+def _no_bounds(grids):
+    """Bounds that never let the kernel skip a step or a point."""
+    return np.full(len(grids), np.inf), np.full((len(grids), grids[0].shape[1]), np.inf)
+
+
+@pytest.mark.parametrize("kernel", ["c", "numba"])
+def test_the_best_first_deck_maximum_is_the_maximum_over_every_point(kernel, monkeypatch):
+    """The kernel skips steps and points whose bound cannot beat the deck maximum so far,
+    visiting blocks of steps by their largest bound. With the bounds made infinite it visits
+    every step and point of every line: the maxima must be the same, bitwise (an eccentric
+    track on a lightly damped two-track deck, edges far out, and a continuous 2-D deck; both
+    lines in one pass). The C kernel and its numba twin agree to 1e-12."""
+    import trainbridge.envelope as envelope
+
+    if kernel == "c":
+        pytest.importorskip("trainbridge._ckernel")
+    monkeypatch.setenv("TRAINBRIDGE_KERNEL", kernel)
+    speeds = np.arange(140.0, 330.0, 9.0) / 3.6
+    decks = [Deck.of(_span(zeta=0.005), track=2.25), Deck.of(_fe(spans=(15.0, 25.0)))]
+    got = {}
+    for i, deck in enumerate(decks):
+        for name in ("hslm-a3", "ice3"):
+            train = load_train(name)
+            fast = moving_sweep(deck, train, speeds)
+            with monkeypatch.context() as m:
+                m.setattr(envelope, "line_bounds", _no_bounds)
+                every = moving_sweep(deck, train, speeds)
+            for key in ("a_deck_max", "a_deck_max_line"):
+                if key in every:
+                    assert np.array_equal(fast[key], every[key]), (i, name, key)
+                    got[(i, name, key)] = fast[key]
+    assert got[(0, "hslm-a3", "a_deck_max_line")].shape == (speeds.size, 2)
+    other = "numba" if kernel == "c" else "c"
+    if other == "c" and importlib.util.find_spec("trainbridge._ckernel") is None:
+        return
+    monkeypatch.setenv("TRAINBRIDGE_KERNEL", other)
+    for (i, name, key), value in got.items():
+        ref = moving_sweep(decks[i], load_train(name), speeds)[key]
+        np.testing.assert_allclose(value, ref, rtol=1e-12, err_msg=f"{i} {name} {key}")
 
 
 def test_the_static_twist_of_a_simple_span_under_an_eccentric_load_is_the_hand_formula():

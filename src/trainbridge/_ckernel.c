@@ -285,9 +285,16 @@ int newmark_kernel(
  * dependency chains. Per speed, over n_steps[s] + n_tail steps (the tail is free vibration,
  * so that the filter sees no edge): the accelerations filtered forward and backward by the
  * second-order sections `sos` (n_sec x 6, zero phase), then the maxima over steps
- * 0..n_steps: u_max (downward), a_max (|filtered a| at the output point), a_deck (|filtered
- * a| on the grid phi_grid (n_g, n); grid points are visited only where the bound
- * grid_bound * |a| can beat the maximum so far, which keeps the result exact).
+ * 0..n_steps: u_max (downward), a_max (|filtered a| at the output point), a_deck (n_s, n_l:
+ * the larger of a_max and the largest |filtered a| on each of n_l lines of n_g points, the
+ * grid phi_grid (n_l n_g, n); a 2-D deck has one line, the deck grid). The deck maximum is
+ * searched best first: a step's bound on line l, min(grid_bound_l |a|, sum_i grid_peak_li
+ * |a_i|) with grid_bound_l >= max_g |phi_g| and grid_peak_li >= max_g |phi_gi| on the line,
+ * is never below |a| at any of its points, and blocks of DECK_BLOCK steps are visited by their
+ * largest bound: the search stops at the first block no line can gain from, and within a
+ * block a line's points are visited only where its bound beats its maximum so far. Only
+ * points that cannot beat the maximum are skipped, so the result is the maximum over every
+ * step and point, bitwise (the same |a| values; a maximum does not depend on the order).
  * scratch: (n_steps + n_tail + 1) x n. Section forces (n_e effects): at every step up to
  * n_steps, e_table (2 n_x, 2 n_e, float, on the grid of step dx / 2, which holds every
  * HSLM-A axle: the train's static effects less the modes' quasi-static share
@@ -299,22 +306,48 @@ int newmark_kernel(
  */
 /* Steps ahead whose section-force table row moving_sweep prefetches (a tuning constant). */
 #define PREFETCH_STEPS 8
+/* Steps per block of moving_sweep's best-first search of the deck maximum (a tuning constant:
+   no effect on any value). */
+#define DECK_BLOCK 64
+
+typedef struct {
+    double key; /* the largest bound of the block's steps over the lines */
+    int64_t block;
+} DeckBlock;
+
+static int by_key_descending(const void *a, const void *b) {
+    const double x = ((const DeckBlock *)a)->key, y = ((const DeckBlock *)b)->key;
+    return (x < y) - (x > y);
+}
 
 int moving_sweep(
     double dt, int64_t n, const double *omega, const double *zeta, int64_t n_x, double dx,
     const double *restrict g_table, int64_t n_s, const double *speeds, const int64_t *n_steps,
-    int64_t n_tail, const double *restrict phi_out, int64_t n_g, const double *restrict phi_grid,
-    double grid_bound, int64_t n_sec, const double *sos, double *restrict scratch,
+    int64_t n_tail, const double *restrict phi_out, int64_t n_l, int64_t n_g,
+    const double *restrict phi_grid, const double *restrict grid_bound,
+    const double *restrict grid_peak, int64_t n_sec, const double *sos, double *restrict scratch,
     double *u_max, double *a_max, double *a_deck, int64_t n_e, const float *restrict e_table,
     const double *restrict e_modal_t, double *restrict e_max, double *restrict e_min) {
-    double *mem = calloc(10 * (size_t)n + 2 * (size_t)n_sec * n + 3 * (size_t)n_e + 1,
+    int64_t max_k = 1;
+    for (int64_t s = 0; s < n_s; s++)
+        if (n_steps[s] + 1 > max_k) max_k = n_steps[s] + 1;
+    const int64_t max_b = (max_k + DECK_BLOCK - 1) / DECK_BLOCK;
+    double *mem = calloc(10 * (size_t)n + 2 * (size_t)n_sec * n + 3 * (size_t)n_e +
+                             (size_t)max_k * n_l + (size_t)n_l + 1,
                          sizeof(double));
-    if (!mem) return 2;
+    DeckBlock *order = malloc((size_t)max_b * sizeof(DeckBlock));
+    if (!mem || !order) {
+        free(mem);
+        free(order);
+        return 2;
+    }
     double *restrict bq = mem, *restrict ba = bq + n, *restrict c1 = ba + n, *restrict c2 = c1 + n;
     double *restrict q1 = c2 + n, *restrict q2 = q1 + n, *restrict w1 = q2 + n;
     double *restrict w2 = w1 + n, *restrict f1 = w2 + n, *restrict f2 = f1 + n;
     double *restrict zi = f2 + n; /* filter states, (n_sec, 2, n) */
     double *restrict hi = zi + 2 * n_sec * n, *restrict lo = hi + n_e;
+    double *restrict bounds = lo + n_e;              /* (max_k, n_l) */
+    double *restrict best = bounds + max_k * n_l;    /* (n_l) */
     for (int64_t i = 0; i < n; i++) {
         double a = 4.0 / (dt * dt), b = 4.0 * zeta[i] * omega[i] / dt, c = omega[i] * omega[i];
         double d = a + b + c;
@@ -425,23 +458,56 @@ int moving_sweep(
             for (int64_t i = 0; i < n; i++) a += phi_out[i] * scratch[k * n + i];
             if (fabs(a) > a_best) a_best = fabs(a);
         }
-        double deck_best = a_best;
-        for (int64_t k = 0; k <= n_steps[s]; k++) {
+        /* the deck maximum on each line, best first (see above) */
+        const int64_t n_k = n_steps[s] + 1, n_b = (n_k + DECK_BLOCK - 1) / DECK_BLOCK;
+        for (int64_t l = 0; l < n_l; l++) best[l] = a_best;
+        for (int64_t b = 0; b < n_b; b++) {
+            order[b].key = 0.0;
+            order[b].block = b;
+        }
+        for (int64_t k = 0; k < n_k; k++) {
             const double *acc = scratch + k * n;
             double norm = 0.0;
             for (int64_t i = 0; i < n; i++) norm += acc[i] * acc[i];
-            if (grid_bound * sqrt(norm) <= deck_best) continue;
-            for (int64_t g = 0; g < n_g; g++) {
-                double a = 0.0;
-                for (int64_t i = 0; i < n; i++) a += phi_grid[g * n + i] * acc[i];
-                if (fabs(a) > deck_best) deck_best = fabs(a);
+            norm = sqrt(norm);
+            DeckBlock *block = order + k / DECK_BLOCK;
+            for (int64_t l = 0; l < n_l; l++) {
+                const double *peak = grid_peak + l * n;
+                double sum = 0.0;
+                for (int64_t i = 0; i < n; i++) sum += peak[i] * fabs(acc[i]);
+                const double by_norm = grid_bound[l] * norm;
+                const double bound = sum < by_norm ? sum : by_norm;
+                bounds[k * n_l + l] = bound;
+                if (bound > block->key) block->key = bound;
+            }
+        }
+        qsort(order, (size_t)n_b, sizeof *order, by_key_descending);
+        for (int64_t b = 0; b < n_b; b++) {
+            double least = best[0];
+            for (int64_t l = 1; l < n_l; l++)
+                if (best[l] < least) least = best[l];
+            if (order[b].key <= least) break; /* no later block can beat any line */
+            const int64_t k0 = order[b].block * DECK_BLOCK;
+            const int64_t k1 = k0 + DECK_BLOCK < n_k ? k0 + DECK_BLOCK : n_k;
+            for (int64_t k = k0; k < k1; k++) {
+                const double *acc = scratch + k * n;
+                for (int64_t l = 0; l < n_l; l++) {
+                    if (bounds[k * n_l + l] <= best[l]) continue;
+                    const double *grid = phi_grid + l * n_g * n;
+                    for (int64_t g = 0; g < n_g; g++) {
+                        double a = 0.0;
+                        for (int64_t i = 0; i < n; i++) a += grid[g * n + i] * acc[i];
+                        if (fabs(a) > best[l]) best[l] = fabs(a);
+                    }
+                }
             }
         }
         u_max[s] = u_best;
         a_max[s] = a_best;
-        a_deck[s] = deck_best;
+        for (int64_t l = 0; l < n_l; l++) a_deck[s * n_l + l] = best[l];
     }
     free(mem);
+    free(order);
     return 0;
 }
 

@@ -8,6 +8,9 @@ Imported only when it is used (numba and its cached kernel take ~0.4 s to load);
 import numba
 import numpy as np
 
+#: steps per block of the deck maximum's best-first search (moving_sweep in _ckernel.c)
+DECK_BLOCK = 64
+
 
 @numba.njit(cache=True)
 def _solve(a, b):
@@ -240,9 +243,10 @@ def _newmark_kernel(
 
 @numba.njit(cache=True, nogil=True)
 def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out, phi_grid,
-                  grid_bound, sos, scratch, e_table, e_modal_t):  # fmt: skip
+                  grid_bound, grid_peak, sos, scratch, e_table, e_modal_t):  # fmt: skip
     """The moving-load speed sweep (see moving_sweep in _ckernel.c, its line-by-line twin:
-    Newmark's average-acceleration rule as the two bilinear-map recursions of each mode)."""
+    Newmark's average-acceleration rule as the two bilinear-map recursions of each mode;
+    the deck maximum on each of the grid_bound.size lines of phi_grid searched best first)."""
     n = omega.size
     n_x = g_table.shape[0]
     n_sec = sos.shape[0]
@@ -263,7 +267,10 @@ def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out
     n_s = speeds.size
     u_max = np.zeros(n_s)
     a_max = np.zeros(n_s)
-    a_deck = np.zeros(n_s)
+    n_l = grid_bound.size
+    n_g = phi_grid.shape[0] // n_l
+    a_deck = np.zeros((n_s, n_l))
+    best = np.zeros(n_l)
     n_e = e_modal_t.shape[1]
     e_max = np.zeros((n_s, n_e))
     e_min = np.zeros((n_s, n_e))
@@ -339,21 +346,40 @@ def _moving_sweep(dt, omega, zeta, dx, g_table, speeds, n_steps, n_tail, phi_out
             for i in range(n):
                 a += phi_out[i] * scratch[k, i]
             a_best = max(a_best, abs(a))
-        deck_best = a_best
-        for k in range(n_steps[s] + 1):
+        # the deck maximum on each line, best first (blocks of DECK_BLOCK steps by their
+        # largest bound; see moving_sweep in _ckernel.c)
+        n_k = n_steps[s] + 1
+        n_b = (n_k + DECK_BLOCK - 1) // DECK_BLOCK
+        best[:] = a_best
+        keys = np.zeros(n_b)
+        bounds = np.empty((n_k, n_l))
+        for k in range(n_k):
             norm = 0.0
             for i in range(n):
                 norm += scratch[k, i] * scratch[k, i]
-            if grid_bound * np.sqrt(norm) <= deck_best:
-                continue
-            for g in range(phi_grid.shape[0]):
-                a = 0.0
+            norm = np.sqrt(norm)
+            for line in range(n_l):
+                total_peak = 0.0
                 for i in range(n):
-                    a += phi_grid[g, i] * scratch[k, i]
-                deck_best = max(deck_best, abs(a))
+                    total_peak += grid_peak[line, i] * abs(scratch[k, i])
+                bound = min(total_peak, grid_bound[line] * norm)
+                bounds[k, line] = bound
+                keys[k // DECK_BLOCK] = max(keys[k // DECK_BLOCK], bound)
+        for b in np.argsort(-keys):
+            if keys[b] <= best.min():
+                break  # no later block can beat any line
+            for k in range(b * DECK_BLOCK, min((b + 1) * DECK_BLOCK, n_k)):
+                for line in range(n_l):
+                    if bounds[k, line] <= best[line]:
+                        continue
+                    for g in range(line * n_g, (line + 1) * n_g):
+                        a = 0.0
+                        for i in range(n):
+                            a += phi_grid[g, i] * scratch[k, i]
+                        best[line] = max(best[line], abs(a))
         u_max[s] = u_best
         a_max[s] = a_best
-        a_deck[s] = deck_best
+        a_deck[s, :] = best
     return u_max, a_max, a_deck, e_max, e_min
 
 

@@ -298,6 +298,16 @@ def modal_load_table(
                      table_length(axle_offset, basis.length, dx))  # fmt: skip
 
 
+def line_bounds(grids: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of the kernel's best-first search of the deck maximum, per line (each
+    grid (n_points, n) the modes on its points): max_p |phi_p| (n_lines) and max_p |phi_pi|
+    (n_lines, n), raised by 1e-12 to cover rounding, so that min(bound |a|, peak . |a|) is
+    never below |phi_p . a| at any point of the line."""
+    bound = np.array([np.sqrt((g**2).sum(axis=1)).max() for g in grids]) * (1 + 1e-12)
+    peak = np.stack([np.abs(g).max(axis=0) for g in grids]) * (1 + 1e-12)
+    return bound, np.ascontiguousarray(peak)
+
+
 def moving_sweep(
     deck: Deck,
     train: Train | AxleTrain,
@@ -319,13 +329,10 @@ def moving_sweep(
     n_tail = round(max(FILTER_TAIL, 8.0 / deck.cutoff) / dt)
     sos = postprocess.butterworth_sos(deck.corner, 1.0 / dt)
     scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
-    # a deck with torsion: one outermost line here, the other below (Deck.lines)
+    # the lines the deck maximum is sought on, in one pass: a deck with torsion's two
+    # outermost lines (Deck.lines), or the deck grid
     grids = deck.line_grids or (deck.phi_grid,)
-
-    def bound_of(grid: np.ndarray) -> float:
-        return float(np.sqrt((grid**2).sum(axis=1)).max()) * (1 + 1e-12)
-
-    bound = bound_of(grids[0])
+    bound, peak = line_bounds(grids)
     omega = np.ascontiguousarray(basis.omega, dtype=float)
     zeta = np.ascontiguousarray(basis.zeta, dtype=float)
     phi_out = np.ascontiguousarray(deck.phi_out, dtype=float)
@@ -348,16 +355,11 @@ def moving_sweep(
         from trainbridge._numba_kernel import _moving_sweep as sweep
     u_max, a_max, a_deck, kept_max, kept_min = sweep(
         float(dt), omega, zeta, dx, np.ascontiguousarray(table), speeds, steps, int(n_tail),
-        phi_out, grids[0], bound, sos, scratch, e_table,
-        np.ascontiguousarray(e_modal.T))  # fmt: skip
-    out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck}
-    if len(grids) > 1:  # the other lines (of a deck with torsion: the other outermost)
-        others = [sweep(float(dt), omega, zeta, dx, np.ascontiguousarray(table), speeds,
-                        steps, int(n_tail), phi_out, grid, bound_of(grid), sos, scratch,
-                        np.zeros((2 * n_x, 0), np.float32), np.zeros((basis.n_modes, 0)))[2]
-                  for grid in grids[1:]]  # fmt: skip
-        out["a_deck_max_line"] = np.stack([a_deck, *others], axis=1)
-        out["a_deck_max"] = out["a_deck_max_line"].max(axis=1)
+        phi_out, np.ascontiguousarray(np.concatenate(grids)), bound, peak, sos, scratch,
+        e_table, np.ascontiguousarray(e_modal.T))  # fmt: skip
+    out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck.max(axis=1)}
+    if len(grids) > 1:  # a deck with torsion: each outermost line's
+        out["a_deck_max_line"] = a_deck
     if sec is not None:
         n_sec, keep, n_kept = sec.sections.size, units.keep, units.n_kept
 

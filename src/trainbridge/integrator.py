@@ -178,8 +178,8 @@ def _c_library():
         i8, _F8, _F8, _F8, f8, f8, f8, ctypes.c_int, ctypes.c_int, _F8, _F8, _F8, _F8, _F8, _F8,
         ctypes.c_int, _F8, _F8, _F8, _F8,
     ]  # fmt: skip
-    lib.moving_sweep.argtypes = [f8, i8, _F8, _F8, i8, f8, _F8, i8, _F8, _I8, i8, _F8, i8, _F8,
-                                 f8, i8, _F8, _F8, _F8, _F8, _F8, i8, _F4, _F8, _F8,
+    lib.moving_sweep.argtypes = [f8, i8, _F8, _F8, i8, f8, _F8, i8, _F8, _I8, i8, _F8, i8, i8,
+                                 _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8, _F8, i8, _F4, _F8, _F8,
                                  _F8]  # fmt: skip
     lib.static_table.argtypes = [i8, i8, _F8, _F8, i8, _I8, _F8, _F8, i8, _F4, _F8, _F8]
     for fn in (lib.newmark_kernel, lib.moving_sweep, lib.static_table):
@@ -188,17 +188,18 @@ def _c_library():
 
 
 def _moving_sweep_c(dt, omega, zeta, dx, table, speeds, steps, n_tail, phi_out, phi_grid,
-                    bound, sos, scratch, e_table, e_modal_t):  # fmt: skip
+                    bound, peak, sos, scratch, e_table, e_modal_t):  # fmt: skip
     """The compiled moving-load sweep (arguments as _numba_kernel._moving_sweep): `table`
     holds G and then the static part of the e_modal_t.shape[1] section forces, per row."""
-    n_s, n_e = speeds.size, e_modal_t.shape[1]
-    u_max, a_max, a_deck = np.zeros(n_s), np.zeros(n_s), np.zeros(n_s)
+    n_s, n_e, n_l = speeds.size, e_modal_t.shape[1], bound.size
+    u_max, a_max, a_deck = np.zeros(n_s), np.zeros(n_s), np.zeros((n_s, n_l))
     e_max, e_min = np.zeros((n_s, n_e)), np.zeros((n_s, n_e))
     status = _c_library().moving_sweep(
         dt, omega.size, omega, zeta, table.shape[0], dx, np.ascontiguousarray(table), n_s,
-        np.ascontiguousarray(speeds), np.ascontiguousarray(steps), n_tail, phi_out,
-        phi_grid.shape[0], np.ascontiguousarray(phi_grid), bound, sos.shape[0],
-        np.ascontiguousarray(sos), scratch, u_max, a_max, a_deck, n_e,
+        np.ascontiguousarray(speeds), np.ascontiguousarray(steps), n_tail, phi_out, n_l,
+        phi_grid.shape[0] // n_l, np.ascontiguousarray(phi_grid), np.ascontiguousarray(bound),
+        np.ascontiguousarray(peak), sos.shape[0], np.ascontiguousarray(sos), scratch, u_max,
+        a_max, a_deck, n_e,
         np.ascontiguousarray(e_table, dtype=np.float32), np.ascontiguousarray(e_modal_t), e_max,
         e_min,
     )  # fmt: skip
