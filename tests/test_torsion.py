@@ -268,6 +268,10 @@ def test_a_two_track_check_names_the_track_and_the_line_and_checks_the_twist(tmp
     scope = next(r for r in rows if r["criterion"].startswith("the deck carries 2 tracks"))
     assert scope["verdict"] == "INFO" and "each loaded in turn" in scope["criterion"]
     assert "governing_track" in ds and ds.a_deck_max_line.sizes["track"] == 2
+    # Figure 6.9's n_T / n0 in each mass variant: both scale as 1 / sqrt(m) (I_m = m r^2)
+    ratio = math.sqrt(GJ / IM) / (2 * L) / F1
+    decision = rows[0]["criterion"]
+    assert f"({ratio:.2f} n0 in each mass variant)" in decision, decision
 
 
 def test_each_figure_of_a_two_track_check_draws_in_a_fresh_interpreter(tmp_path):
@@ -336,6 +340,33 @@ def test_a_line_row_with_torsion_columns_is_a_deck_with_torsion(tmp_path):
                                     ",,2.25,\n")  # fmt: skip
     with pytest.raises(InputError, match=r"line 2: field 'torsional_stiffness_Nm2' is needed"):
         read_line(tmp_path / "l.yaml", quiet=True)
+    (tmp_path / "l.csv").write_text(head + "W1,1,25,simply_supported,24000,5.6,1.0,ballasted,"
+                                    "9e10,3.4,5.8,13\n")  # fmt: skip
+    off = r"line 2: field 'eccentricity_m' must put the tracks' rails on the deck: .* 6.5 m"
+    with pytest.raises(InputError, match=off + r", got '5.8'"):
+        read_line(tmp_path / "l.yaml", quiet=True)
+
+
+@pytest.mark.parametrize(("cross", "message"), [
+    ({"tracks": [-6.0, 2.0], "width": 11.0},
+     r"field 'cross_section.tracks' must lie on the deck: .* \+-5.5 m; the track at -6 m"),
+    ({"tracks": [-4.9, 2.0], "width": 11.0}, r"the track at -4.9 m is not"),  # a rail off
+    ({"tracks": [-2.0, 2.0], "width": 11.0, "lines": {"parapet": 6.0}},
+     r"field 'cross_section.lines' must lie on the deck, .* 'parapet' at \+6 m is not"),
+])  # fmt: skip
+def test_a_track_or_line_off_the_deck_is_refused(tmp_path, cross, message):
+    """A track whose rails, or a named line, lie beyond the deck's edges (+-width/2) is
+    refused in one line: the deck acceleration would be read off the deck."""
+    from trainbridge.bridges import as_bridge
+    from trainbridge.errors import InputError
+
+    data = {"name": "deck", "length": L, "mass_per_length": M, "bending_stiffness": EI,
+            "damping_ratio": 0.01, "cross_section": cross,
+            "torsion": {"torsional_stiffness": GJ, "radius_of_gyration": R}}  # fmt: skip
+    with pytest.raises(InputError, match=message):
+        as_bridge(_write(tmp_path / "deck.yaml", data))
+    ok = {**cross, "tracks": [-2.0, 2.0], "lines": {"parapet": 5.5}}
+    assert as_bridge(_write(tmp_path / "ok.yaml", {**data, "cross_section": ok})).has_torsion
 
 
 def test_imported_3d_modes_read_from_csv_columns(tmp_path):
@@ -389,3 +420,28 @@ def test_a_twist_between_the_bands_caps_the_permissible_speed(tmp_path):
         else:
             assert got["v_kmh"] == min(cap, free["v_kmh"]) and "deck twist" in got["by"] + (
                 "" if cap < free["v_kmh"] else "deck twist")  # fmt: skip
+
+
+def test_the_reports_assumptions_follow_the_deck():
+    """A deck with torsion's report does not call it a 2-D beam under one track."""
+    from trainbridge.bridges.analytic import Bridge as Plain
+    from trainbridge.eurocode.htmlreport import assumptions
+
+    torsion = " ".join(assumptions(_span()))
+    assert "St Venant torsion" in torsion and "each track loaded in turn" in torsion
+    assert "2-D" not in torsion and "one track loaded" not in torsion
+    plain = assumptions(Plain(length=L, mass_per_length=M, bending_stiffness=EI,
+                              damping_ratio=0.01))  # fmt: skip
+    assert "2-D Euler-Bernoulli beam" in plain[0] and "one track loaded" in plain[-1]
+
+
+def test_the_modes_table_lists_the_torsional_modes():
+    """`trainbridge modes` / `info` on a deck with torsion lists every mode a track drives,
+    bending and torsion, with the closed-form first torsional frequency."""
+    from trainbridge.cli import modes_table
+
+    text = modes_table(_span())
+    first = math.sqrt(GJ / IM) / (2 * L)
+    assert "kind" in text and f"{first:>10.4f} " in text
+    rows = [r.split() for r in text.splitlines() if r.endswith(("bending", "torsion"))]
+    assert [r[-1] for r in rows].count("torsion") >= 2 and rows[0][-1] == "bending"

@@ -394,7 +394,12 @@ comfort_level: very_good                # very_good, good or acceptable (EN 1990
 #   figure_6_9_exemption: true          # false: a dynamic analysis at every speed
 #   equ_gamma_g_inf: 0.95               # EN 1990 Table A2.4(A), EQU: the uplift check
 #   equ_gamma_q: 1.45
-# tracks: 1                             # tracks on the deck; one is loaded (a 2-D beam)
+#   twist_limits: {t1: 4.5, t2: 3.0, t3: 1.5}   # mm over 3 m, EN 1990 Table A2.7
+#   total_twist_limit: 7.5              # t_T, mm over 3 m
+# tracks: 1                             # tracks on the deck (default: the bridge file's
+                                        # cross_section; a 2-D beam loads one, a deck with
+                                        # torsion each in turn; design values: Table 6.11)
+# track_twist: 0.0                      # the track's own twist, mm over 3 m, for t_T
 # own_weight: {favourable: 85.0e3}      # N/m, e.g. without removable ballast: the uplift
                                         # and reversals (default m g of the lower mass)
 # anchored_supports: [1]                # bearings that hold tension (uplift: INFO)
@@ -675,6 +680,16 @@ def modes_table(bridge) -> str:
     for i in range(n):
         lines.append(f"{i + 1:>4} {basis.frequencies[i]:>10.4f} {100 * basis.zeta[i]:>9.3f} "
                      f"{1.0 / peak[i] ** 2:>16,.0f}")  # fmt: skip
+    if bridge.has_torsion:  # the modes a track's loads drive: bending and torsion
+        deck = bridge.deck_modes()
+        kinds = np.where(deck.torsional, "torsion", "bending")
+        lines += ["", f"with torsion ({bridge.torsion.describe()}; "
+                      f"{bridge.cross_section.describe()}): the deck's {deck.n_modes} modes up "
+                      f"to {bridge.cutoff_frequency:g} Hz, each track's loads drive",
+                  f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9}  kind"]  # fmt: skip
+        for i in range(deck.n_modes):
+            lines.append(f"{i + 1:>4} {deck.frequencies[i]:>10.4f} "
+                         f"{100 * deck.zeta[i]:>9.3f}  {kinds[i]}")  # fmt: skip
     return "\n".join(lines)
 
 

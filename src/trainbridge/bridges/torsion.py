@@ -175,6 +175,18 @@ def cross_section_of(data: Any, where: str) -> CrossSection | None:
     if gauge is None or not (0.5 <= gauge <= 2.0):
         raise InputError(f"{field_}.gauge' must be the track gauge, 0.5 to 2 m, got "
                          f"{data.get('gauge')!r}")  # fmt: skip
+    if math.isfinite(width):  # the tracks' rails and the named lines on the deck
+        half = width / 2
+        off = [v for v in values if abs(v) + gauge / 2 > half + 1e-9]
+        if off:
+            raise InputError(f"{field_}.tracks' must lie on the deck: each track's rails, e "
+                             f"+- gauge/2 ({gauge:g} m), within +-width/2 = +-{half:g} m; the "
+                             f"track at {off[0]:+g} m is not")  # fmt: skip
+        off_lines = [(n, y) for n, y in lines[2:] if abs(y) > half + 1e-9]
+        if off_lines:
+            name, y = off_lines[0]
+            raise InputError(f"{field_}.lines' must lie on the deck, within +-width/2 = "
+                             f"+-{half:g} m; '{name}' at {y:+g} m is not")  # fmt: skip
     return CrossSection(tuple(float(v) for v in values), tuple(lines), float(gauge),
                         float(width))  # fmt: skip
 

@@ -91,7 +91,7 @@ class Check:
     own_weight: dict[str, float] = field(default_factory=dict)
     #: supports (1-based) whose bearings hold tension: an uplift there is INFO, not a FAIL
     anchored_supports: tuple[int, ...] = ()
-    #: the tracks the deck carries; one is loaded (the tool models one track)
+    #: the tracks the deck carries (a 2-D beam: one loaded; with torsion: each in turn)
     tracks: int = 1
     #: what the input's plausibility checks warned (a line inventory's row): WARN rows
     input_warnings: tuple[str, ...] = ()

@@ -59,8 +59,26 @@ ASSUMPTIONS = (
     "the permissible line speed: 6.4.6.2 read backwards, the lowest over every judged "
     "criterion (none where L / 600 fails or LM71 lifts a bearing off)",
     "where Figure 6.9 note (6) exempts the deck, the dynamic criteria its analysis fails "
-    "are WARN rows; one track loaded",
+    "are WARN rows",
 )
+#: What a deck with torsion changes of them (docs/model.md, docs/checks.md 3.9)
+TORSION_ASSUMPTIONS = (
+    "an Euler-Bernoulli beam with St Venant torsion (no warping, rigid forks, a straight "
+    "deck without skew), modal superposition of its bending and torsional modes; the deck "
+    "acceleration w + y theta on every output line from every mode up to f_max = max(30 Hz, "
+    "1.5 f1, f3) (f1, f3 bending), low-pass filtered with a gain >= 0.99 to f_max (EN 1990 "
+    "A2.4.4.2.1(4)P)",
+    "each track loaded in turn, one at a time, for the deck acceleration, the deflection and "
+    "the twist; the design values and reactions with EN 1991-2 Table 6.11's tracks loaded",
+)
+
+
+def assumptions(bridge) -> tuple[str, ...]:
+    """The tool's choices for a check of `bridge` (a deck with torsion: its model and how
+    its tracks are loaded; else a 2-D beam under one track)."""
+    if bridge.has_torsion:
+        return (TORSION_ASSUMPTIONS[0], *ASSUMPTIONS[1:], TORSION_ASSUMPTIONS[1])
+    return (*ASSUMPTIONS, "one track loaded (a 2-D beam under one centred track)")
 
 
 def _env():
@@ -224,7 +242,7 @@ def check_report(check: Check, folder: str | Path, command: str,
         "command": command,
         "input_files": [(f, sha256(f)) for f in input_files(check)],
         "inputs": check_inputs(check),
-        "assumptions": [*check.simplifications, *ASSUMPTIONS],
+        "assumptions": [*check.simplifications, *assumptions(check.base_bridge())],
         "figures": figures, **sections(rows),
     }  # fmt: skip
     return _env().get_template("check_report.html.j2").render(**context)

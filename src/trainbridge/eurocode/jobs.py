@@ -300,7 +300,10 @@ def governing_passage(check: Check, row: dict[str, Any]) -> xr.Dataset:
         run_in=check.run_in,
         track=track,
     )
+    # the variant's factor on the bridge file's mass (the simulation's own mass_factor is the
+    # vehicles' scale of the paper's studies, 1 here)
     ds.attrs.update({"check": check.name, "variant": row["variant"],
+                     "bridge_mass_factor": float(check.mass_factor[row["variant"]]),
                      "governs": row["criterion"]})  # fmt: skip
     if track is not None:
         number = bridge.track_keys.index(track) + 1

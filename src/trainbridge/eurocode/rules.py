@@ -273,11 +273,13 @@ def frequency_limits(length: float) -> tuple[float, float]:
 
 def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], length: float,
                               simply_supported: bool, exemption: bool = True,
-                              n_torsion: float | None = None
+                              n_torsion: list[float] | None = None
                               ) -> tuple[bool | None, str]:  # fmt: skip
     """Is a dynamic analysis required (EN 1991-2 6.4.4, Figure 6.9)? -> (required, reason);
     required None where the tool cannot decide (then a dynamic analysis is the safe answer).
-    n0: the first bending frequency (Hz) of every mass variant; length L (m) of Figure 6.10.
+    n0: the first bending frequency (Hz) of every mass variant; length L (m) of Figure 6.10;
+    n_torsion: a deck with torsion's first torsional frequency (Hz) of every mass variant,
+    in the order of n0.
     exemption False (a National Annex's `figure_6_9_exemption: false`): note (6) is not
     applied, a dynamic analysis is required at every speed.
 
@@ -319,13 +321,16 @@ def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], le
                        f"and n0 = {shown} Hz within the limits ({limits}): not required, "
                        "Figure 6.9 note (6); the dynamic analysis below is for "
                        "information")  # fmt: skip
-    if n_torsion is not None:
+    if n_torsion:
+        torsion = " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in n_torsion}))
+        ratios = sorted({round(t / f, 2) for t, f in zip(n_torsion, freqs, strict=True)})
         return True, (
             f"line speed {line_speed_kmh:g} km/h > {STATIC_SPEED_LIMIT:g} km/h, n0 = "
             f"{shown} Hz within the limits ({limits}): Figure 6.9 then asks for the "
-            f"first torsional frequency, here modelled, n_T = {n_torsion:.3g} Hz "
-            f"({n_torsion / min(freqs):.2f} n0), and Annex F's (v / n0)_lim, whose "
-            "boxes could not be confirmed: taken as required (the safe side)"
+            f"first torsional frequency, here modelled, n_T = {torsion} Hz "
+            f"({' to '.join(f'{r:.2f}' for r in ratios)} n0 in each mass variant), and "
+            "Annex F's (v / n0)_lim, whose boxes could not be confirmed: taken as required "
+            "(the safe side)"
         )
     return True, (f"line speed {line_speed_kmh:g} km/h > {STATIC_SPEED_LIMIT:g} km/h, n0 = "
                   f"{shown} Hz within the limits ({limits}): Figure 6.9 then asks for the "

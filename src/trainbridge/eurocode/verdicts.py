@@ -161,9 +161,10 @@ def decision(check: Check) -> tuple[bool | None, str]:
     National Annex's `figure_6_9_exemption`): (required, reason)."""
     bridge = check.base_bridge()
     n_torsion = None
-    if bridge.has_torsion:
-        modes = bridge.deck_modes()
-        n_torsion = float(modes.frequencies[modes.torsional][0]) if modes.torsional.any() else None
+    if bridge.has_torsion:  # each mass variant's, as its n0 (the ratio n_T / n0 per variant)
+        modes = [check.bridge(v).deck_modes() for v in check.variants]
+        if all(m.torsional.any() for m in modes):
+            n_torsion = [float(m.frequencies[m.torsional][0]) for m in modes]
     return eurocode.dynamic_analysis_decision(
         check.line_speed_kmh, [check.bridge(v).f1 for v in check.variants],
         eurocode.determinant_length(bridge.spans), len(bridge.spans) == 1,
@@ -422,7 +423,8 @@ def _enhancement(check: Check, envelopes) -> dict[str, Any]:
     value, limit, variant, label, speed, attrs = best
     _, pp, phi = _maintenance_terms(check)
     load = attrs["reference_u_static_load"]
-    row = dict(criterion=f"mid-span displacement (span 1): (1 + phi'_dyn + {pp}) x train "
+    where = "span 1, on the deck axis" if check.base_bridge().has_torsion else "span 1"
+    row = dict(criterion=f"mid-span displacement ({where}): (1 + phi'_dyn + {pp}) x train "
                          f"against {phi} x alpha x {load} ({phi} = {attrs['dynamic_factor']:.3f}, "
                          f"phi'' = {attrs['phi_pp']:.4f}, L_Phi = {attrs['l_phi_m']:g} m)",
                clause="EN 1991-2 6.4.6.5(3)", limit=limit, unit="m")  # fmt: skip
@@ -690,9 +692,11 @@ def reaction_rows(check: Check, envelopes) -> list[dict[str, Any]]:
         lifts = value > limit
         anchored = (j + 1) in check.anchored_supports
         tension = max(0.0, value - limit)
+        placed = (f" = {extra * ref / 1e3:.1f} kN, each placed where it lifts the support"
+                  if extra > 0 else "")  # fmt: skip
         said = (f"the traffic's smallest design reaction {traffic / 1e3:.1f} kN (governs: "
                 f"{governs}; the dynamic analysis {dyn / 1e3:.1f} kN, {phi} x alpha x {load} "
-                f"{ref / 1e3:.1f} kN; (1 + {pp}) on the dynamic{others}) against the "
+                f"{ref / 1e3:.1f} kN; (1 + {pp}) on the dynamic{others}{placed}) against the "
                 f"favourable own weight {g / 1e3:.1f} kN ({fav['source']}): EQU {g_q:g} x "
                 f"{-traffic / 1e3:.1f} against {g_inf:g} x {g / 1e3:.1f} kN; characteristic "
                 "smallest reaction "

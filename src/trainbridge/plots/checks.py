@@ -18,12 +18,17 @@ from trainbridge.plots.style import decorate, finish, new_figure, plt
 VARIANT_STYLE = {"lower": "-", "nominal": "-", "upper": ":"}
 
 
+#: the real trains' colours, apart from the HSLM-A trains' viridis scale
+REAL_COLORS = ("crimson", "darkorange", "saddlebrown", "magenta", "darkviolet", "slategray",
+               "olive", "deepskyblue")  # fmt: skip
+
+
 def _colors(labels):
     cmap = plt.get_cmap("viridis")
     hslm = [t for t in labels if t.startswith("hslm")]
     colors = {t: cmap(i / max(1, len(hslm) - 1) * 0.9) for i, t in enumerate(hslm)}
-    for t in labels:
-        colors.setdefault(t, "crimson")
+    real = [t for t in dict.fromkeys(labels) if t not in colors]
+    colors.update({t: REAL_COLORS[i % len(REAL_COLORS)] for i, t in enumerate(real)})
     return colors
 
 
@@ -46,7 +51,7 @@ def _curves(ax, envelopes, var, model, scale=1.0, max_speed=np.inf):
 def draw_acceleration(check, envelopes, summary, governing, out):
     """Peak deck acceleration against speed, every train, with the EN 1990 limit."""
     models = ["moving"] + ([check.vehicle_model] if check.runs_vehicles else [])
-    fig, axes = new_figure(len(models), width=6.2)
+    fig, axes = new_figure(len(models), width=8.0)  # the legend right of the axes
     limit = check.national_annex.deck_acceleration_limit[check.track]
     deck = checks.deck_row(summary)
     for ax, model in zip(axes, models, strict=True):
@@ -65,7 +70,10 @@ def draw_acceleration(check, envelopes, summary, governing, out):
         ax.set_title("moving loads" if model == "moving" else f"vehicle model {model}",
                      fontsize=9)  # fmt: skip
         decorate(ax, "train speed [km/h]", r"peak deck acceleration [m/s$^2$]", legend_size=6,
-                 opaque=True)  # fmt: skip
+                 outside=True)  # fmt: skip
+    loaded = (" On a deck with torsion: the largest over its output lines, each track loaded "
+              "in turn (summary.md names the track and the line)."
+              if check.base_bridge().has_torsion else "")  # fmt: skip
     finish(fig, out, f"Check {check.name}: peak filtered deck acceleration (EN 1990 "
             "A2.4.4.2.1) against speed; solid the lower mass estimate, dotted the upper. "
             f"The deck acceleration criterion: {deck['verdict']}, {deck['value']:.2f} m/s² for "
@@ -73,7 +81,7 @@ def draw_acceleration(check, envelopes, summary, governing, out):
             "check's verdict over every criterion: summary.md). Vertical lines: the design "
             "speed 1.2 x line speed" + (", and 1.2 x the maximum permissible line speed by the "
             "deck acceleration" if _permissible_deck(summary) else " (the deck acceleration "
-            "sets no permissible speed below the scan's top, or none)") + ".")  # fmt: skip
+            "sets no permissible speed below the scan's top, or none)") + "." + loaded)  # fmt: skip
 
 
 def _permissible_deck(summary) -> float | None:
@@ -179,10 +187,14 @@ def draw_governing(check, envelopes, summary, governing, out):
                        label="limit" if sign > 0 else None)  # fmt: skip
         decorate(ax, "time [s]", r"acceleration at the first output point [m/s$^2$]",
                  opaque=True)  # fmt: skip
+    where = ("mid-span of span 1, on the deck axis; the deck maximum, "
+             f"{row['value']:.2f} m/s², is on the line the summary names: figure 'lines'"
+             if check.base_bridge().has_torsion else
+             f"mid-span of span 1; the deck maximum is {row['value']:.2f} m/s²")  # fmt: skip
     finish(fig, out, f"Check {check.name}: the passage that governs the deck acceleration, "
             f"{row['train']} ({row['model']}) at {row['speed_kmh']:g} km/h, mass "
-            f"{row['variant']}: vertical acceleration at the first output point (mid-span of "
-            f"span 1); the deck maximum is {row['value']:.2f} m/s².")  # fmt: skip
+            f"{row['variant']}: vertical acceleration at the first output point "
+            f"({where}).")  # fmt: skip
 
 
 def draw_car_body(check, envelopes, summary, governing, out):

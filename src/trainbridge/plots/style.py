@@ -40,23 +40,30 @@ def new_figure(n_axes: int = 1, width: float = 6.0, height: float = 4.2):
 
 def finish(fig, out: dict[str, str], caption: str) -> None:
     width = int(fig.get_figwidth() * 17)
-    fig.text(0.01, 0.005, "\n".join(textwrap.wrap(caption, width)), fontsize=6.5, va="bottom",
+    wrapped = textwrap.wrap(caption, width)
+    fig.text(0.01, 0.005, "\n".join(wrapped), fontsize=6.5, va="bottom",
              ha="left", color="0.25")  # fmt: skip
-    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    # room for the caption: 9 % of the height, more where its lines need it (6.5 pt text)
+    room = (len(wrapped) * 6.5 * 1.25 + 12.0) / (fig.get_figheight() * 72.0)
+    fig.tight_layout(rect=(0, max(0.09, room), 1, 1))
     for path in out.values():  # each file complete or absent (a temporary name, renamed)
         fmt = Path(path).suffix.lstrip(".")
         atomic_write(path, lambda tmp, fmt=fmt: fig.savefig(tmp, dpi=150, format=fmt))
     plt.close(fig)
 
 
-def decorate(ax, xlabel: str, ylabel: str, legend_size: float = 8, opaque: bool = False) -> None:
+def decorate(ax, xlabel: str, ylabel: str, legend_size: float = 8, opaque: bool = False,
+             outside: bool = False) -> None:  # fmt: skip
     """Axis labels (with units), a light grid and a frameless legend: every panel alike.
     opaque: the legend on a white ground, for panels whose lines (a limit) would run
-    through its text."""
+    through its text; outside: the legend right of the axes, for panels with many curves."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, color="0.9", linewidth=0.6)
-    if opaque:
+    if outside:
+        ax.legend(frameon=False, fontsize=legend_size, loc="upper left",
+                  bbox_to_anchor=(1.01, 1.0))  # fmt: skip
+    elif opaque:
         legend = ax.legend(frameon=True, fontsize=legend_size, framealpha=1.0, edgecolor="none")
         legend.set_zorder(10)
     else:

@@ -349,6 +349,14 @@ def _row(cells: dict[str, str], line_no: int, decimal: str, line_trains: tuple[s
         if torsion["eccentricity_m"] is None or abs(torsion["eccentricity_m"]) > 30:
             bad.append(f"field 'eccentricity_m' must be the tracks' distance from the deck "
                        f"axis, within 30 m, got {ecc!r}")  # fmt: skip
+    e, width = torsion["eccentricity_m"], torsion["width_m"]
+    if e is not None and width is not None:
+        from trainbridge.bridges.torsion import GAUGE
+
+        if abs(e) + GAUGE / 2 > width / 2 + 1e-9:
+            bad.append(f"field 'eccentricity_m' must put the tracks' rails on the deck: |e| + "
+                       f"gauge/2 ({GAUGE:g} m) within width_m / 2 = {width / 2:g} m, got "
+                       f"{ecc!r}")  # fmt: skip
     if any(v is not None for k, v in torsion.items() if k != "torsional_stiffness_Nm2") and \
             torsion["torsional_stiffness_Nm2"] is None:  # fmt: skip
         bad.append("field 'torsional_stiffness_Nm2' is needed with eccentricity_m, "
