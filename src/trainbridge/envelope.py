@@ -330,7 +330,7 @@ def moving_sweep(
     sos = postprocess.butterworth_sos(deck.corner, 1.0 / dt)
     scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
     # the lines the deck maximum is sought on, in one pass: a deck with torsion's two
-    # outermost lines (Deck.lines), or the deck grid
+    # outermost lines (Deck.lines; phi_grid stacks them), or the deck grid
     grids = deck.line_grids or (deck.phi_grid,)
     bound, peak = line_bounds(grids)
     omega = np.ascontiguousarray(basis.omega, dtype=float)
@@ -355,8 +355,8 @@ def moving_sweep(
         from trainbridge._numba_kernel import _moving_sweep as sweep
     u_max, a_max, a_deck, kept_max, kept_min = sweep(
         float(dt), omega, zeta, dx, np.ascontiguousarray(table), speeds, steps, int(n_tail),
-        phi_out, np.ascontiguousarray(np.concatenate(grids)), bound, peak, sos, scratch,
-        e_table, np.ascontiguousarray(e_modal.T))  # fmt: skip
+        phi_out, deck.phi_grid, bound, peak, sos, scratch, e_table,
+        np.ascontiguousarray(e_modal.T))  # fmt: skip
     out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck.max(axis=1)}
     if len(grids) > 1:  # a deck with torsion: each outermost line's
         out["a_deck_max_line"] = a_deck
@@ -637,6 +637,13 @@ def envelope_record(
                    settings, statics)  # fmt: skip
 
 
+def _nan_argmax(values: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    """The index of the largest value along `axis`, NaN left out, and whether there is
+    one (not all NaN)."""
+    finite = np.isfinite(values)
+    return np.argmax(np.where(finite, values, -np.inf), axis=axis), finite.any(axis=axis)
+
+
 def merge_tracks(records: list[Record]) -> Record:
     """The envelope of a deck with torsion whose tracks are loaded one at a time (one
     Record per track, from envelope_record): every maximum the largest over the tracks,
@@ -667,14 +674,12 @@ def merge_tracks(records: list[Record]) -> Record:
     data["phi_dyn"] = (data["phi_dyn"][0], daf - 1.0, data["phi_dyn"][2])
     speeds = first.coords["speed_kmh"][1]
     for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
-        values = data[key][1]
-        has = np.isfinite(values).any(axis=2)
-        idx = np.argmax(np.where(np.isfinite(values), values, -np.inf), axis=2)
+        idx, has = _nan_argmax(data[key][1], axis=2)
         data[name] = (data[name][0], np.where(has, speeds[idx], np.nan), data[name][2])
     decks = np.stack([np.asarray(r.data["a_deck_max"][1], float) for r in records])
-    governing = np.argmax(np.where(np.isfinite(decks), decks, -np.inf), axis=0) + 1.0
+    governing, has = _nan_argmax(decks, axis=0)
     data["governing_track"] = (("model", "train", "speed_kmh"),
-                               np.where(np.isfinite(decks).any(axis=0), governing, np.nan),
+                               np.where(has, governing + 1.0, np.nan),
                                {"units": "1", "long_name": "the loaded track (number) that "
                                 "gives a_deck_max"})  # fmt: skip
     tracks = [float(r.attrs.get("loaded_track_m", 0.0)) for r in records]
@@ -799,9 +804,7 @@ def _record(deck, models, train_names, speeds, data, u_static, settings, statics
         "units": "m", "positive": "down",
         "long_name": "maximum static displacement at the first output point"}  # fmt: skip
     for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
-        values = data[key]
-        has = np.isfinite(values).any(axis=2)
-        idx = np.argmax(np.where(np.isfinite(values), values, -np.inf), axis=2)
+        idx, has = _nan_argmax(data[key], axis=2)
         attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}
         variables[name] = (("model", "train"), np.where(has, speeds[idx], np.nan), attrs)
     for dim, kinds in (("section", SECTION_VARIABLES), ("support", REACTION_VARIABLES),

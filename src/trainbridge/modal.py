@@ -65,29 +65,31 @@ def _zero_off_deck(x: np.ndarray, length: float, arrays: tuple[np.ndarray, ...])
     return tuple(np.where(off[..., None], 0.0, a) for a in arrays)
 
 
-def _sine_shapes(x, length: float, wave, amp):
-    """a sin(k x), its first and second derivatives, for waves k = k_n pi / L (m^-1) and
-    amplitudes a (a number or one per mode); 0 off the deck."""
-    x = np.asarray(x, dtype=float)
-    arg = x[..., None] * wave
-    sn, cs = np.sin(arg), np.cos(arg)
-    out = (amp * sn, cs * (amp * wave), sn * (-amp * wave * wave))
-    return _zero_off_deck(x, length, out)
+class _Sines:
+    """Shapes a_n sin(k_n x) of sine modes, from the class's `_wave` (k_n, m^-1) and `_amp`
+    (a_n, a number or one per mode); 0 off the deck (SineBasis, SineSeriesBasis)."""
 
+    def shapes(self, x):
+        x = np.asarray(x, dtype=float)
+        wave, amp = self._wave, self._amp
+        arg = x[..., None] * wave
+        sn, cs = np.sin(arg), np.cos(arg)
+        out = (amp * sn, cs * (amp * wave), sn * (-amp * wave * wave))
+        return _zero_off_deck(x, self.length, out)
 
-def _sine_phi(x, length: float, wave, amp):
-    x = np.asarray(x, dtype=float)
-    return _zero_off_deck(x, length, (amp * np.sin(x[..., None] * wave),))[0]
+    def phi(self, x):
+        x = np.asarray(x, dtype=float)
+        return _zero_off_deck(x, self.length, (self._amp * np.sin(x[..., None] * self._wave),))[0]
 
-
-def _sine_bending(x, wave, amp):
-    x = np.asarray(x, dtype=float).reshape(-1)
-    arg = x[:, None] * wave
-    return -amp * wave**2 * np.sin(arg), -amp * wave**3 * np.cos(arg)
+    def bending(self, x, side):
+        x = np.asarray(x, dtype=float).reshape(-1)
+        wave, amp = self._wave, self._amp
+        arg = x[:, None] * wave
+        return -amp * wave**2 * np.sin(arg), -amp * wave**3 * np.cos(arg)
 
 
 @dataclass(frozen=True)
-class SineBasis(ModalBasis):
+class SineBasis(_Sines, ModalBasis):
     """phi_n(x) = A sin(n pi x / L), A = sqrt(2 / (m L)): uniform simply supported span."""
 
     amplitude: float  # kg^-1/2
@@ -96,14 +98,9 @@ class SineBasis(ModalBasis):
     def _wave(self) -> np.ndarray:
         return np.arange(1, self.n_modes + 1) * np.pi / self.length
 
-    def shapes(self, x):
-        return _sine_shapes(x, self.length, self._wave, self.amplitude)
-
-    def phi(self, x):
-        return _sine_phi(x, self.length, self._wave, self.amplitude)
-
-    def bending(self, x, side):
-        return _sine_bending(x, self._wave, self.amplitude)
+    @property
+    def _amp(self) -> float:
+        return self.amplitude
 
     def truncated(self, n_modes):
         return SineBasis(self.omega[:n_modes], self.zeta[:n_modes], self.length, self.amplitude)
@@ -170,7 +167,7 @@ class HermiteBasis(ModalBasis):
 
 
 @dataclass(frozen=True)
-class SineSeriesBasis(ModalBasis):
+class SineSeriesBasis(_Sines, ModalBasis):
     """phi_n(x) = a_n sin(k_n pi x / L): a sine per mode with its own half-wave number k_n
     and amplitude a_n (kg^-1/2, or rad kg^-1/2 m^-1 for a rotation): the modes of a uniform
     simply supported span with torsion (trainbridge.bridges.torsion), whose bending and
@@ -183,14 +180,9 @@ class SineSeriesBasis(ModalBasis):
     def _wave(self) -> np.ndarray:
         return self.harmonics * np.pi / self.length
 
-    def shapes(self, x):
-        return _sine_shapes(x, self.length, self._wave, self.amplitudes)
-
-    def phi(self, x):
-        return _sine_phi(x, self.length, self._wave, self.amplitudes)
-
-    def bending(self, x, side):
-        return _sine_bending(x, self._wave, self.amplitudes)
+    @property
+    def _amp(self) -> np.ndarray:
+        return self.amplitudes
 
     def truncated(self, n_modes):
         return SineSeriesBasis(self.omega[:n_modes], self.zeta[:n_modes], self.length,

@@ -29,7 +29,13 @@ from trainbridge.bridges.base import (
     output_points_of,
     section_points_of,
 )
-from trainbridge.bridges.torsion import CrossSection, Torsion, cross_section_of, torsion_of
+from trainbridge.bridges.torsion import (
+    CrossSection,
+    Torsion,
+    cross_section_of,
+    deck_mode_pick,
+    torsion_of,
+)
 from trainbridge.errors import InputError
 from trainbridge.modal import ModalBasis, SineBasis
 
@@ -127,9 +133,7 @@ class Bridge(BridgeBase, model="analytic"):
         torsion = self.torsion
         k_t = math.ceil(2 * f_cut * self.length / math.sqrt(torsion.stiffness / torsion.inertia))
         modes = self._span_modes(max(n_bending, k_t) + 2)
-        bend = np.flatnonzero(modes.bending)[:n_bending]
-        tors = np.flatnonzero(~modes.bending & (modes.omega <= 2 * np.pi * f_cut * (1 + 1e-12)))
-        pick = np.sort(np.concatenate([bend, tors]))
+        pick = deck_mode_pick(modes.omega, modes.bending, n_bending, f_cut)
         omega, k = modes.omega[pick], modes.harmonic[pick]
         zeros = np.zeros(pick.size)
         vertical = SineSeriesBasis(omega, zeros, self.length, k, modes.vertical[pick])

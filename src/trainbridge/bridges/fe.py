@@ -39,7 +39,13 @@ from trainbridge.bridges.base import (
     output_points_of,
     section_points_of,
 )
-from trainbridge.bridges.torsion import CrossSection, Torsion, cross_section_of, torsion_of
+from trainbridge.bridges.torsion import (
+    CrossSection,
+    Torsion,
+    cross_section_of,
+    deck_mode_pick,
+    torsion_of,
+)
 from trainbridge.errors import InputError
 from trainbridge.modal import HermiteBasis, ModalBasis
 
@@ -185,9 +191,7 @@ class FEBridge(BridgeBase, model="fe"):
         from trainbridge.modal import LinearBasis, LineBasis
 
         omega, full, bending = self._deck_eigen(n_bending, f_cut)
-        bend = np.flatnonzero(bending)[:n_bending]
-        tors = np.flatnonzero(~bending & (omega <= 2 * np.pi * f_cut * (1 + 1e-12)))
-        pick = np.sort(np.concatenate([bend, tors]))
+        pick = deck_mode_pick(omega, bending, n_bending, f_cut)
         n_nodes = self.nodes.size
         vec = full[:, pick]
         w, zeros = omega[pick], np.zeros(pick.size)

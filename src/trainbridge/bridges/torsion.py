@@ -191,6 +191,16 @@ def cross_section_of(data: Any, where: str) -> CrossSection | None:
                         float(width))  # fmt: skip
 
 
+def deck_mode_pick(omega: np.ndarray, bending: np.ndarray, n_bending: int,
+                   f_cut: float) -> np.ndarray:  # fmt: skip
+    """Which of a deck's coupled modes (omega rad/s, bending-dominated flags, in increasing
+    frequency) a track's loads drive (BridgeBase.deck_modes): the first n_bending bending
+    ones and every torsion(-dominated) one up to f_cut (Hz), in the order of the modes."""
+    bend = np.flatnonzero(bending)[:n_bending]
+    tors = np.flatnonzero(~bending & (omega <= 2 * np.pi * f_cut * (1 + 1e-12)))
+    return np.sort(np.concatenate([bend, tors]))
+
+
 def within(key: str, value: float, where: str) -> float:
     """A GJ or I_m given in code (a line's row), within the bounds a file's would be."""
     low, high = {"torsional_stiffness": GJ_BOUNDS, "mass_moment_of_inertia": INERTIA_BOUNDS}[key]

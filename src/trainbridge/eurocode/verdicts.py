@@ -488,8 +488,7 @@ def section_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     x = first.section_x.values
     end = (np.abs(x) < 1e-9) | (np.abs(x - length) < 1e-9)  # V there is a support reaction
     favourable = own_weight(check, envelopes, favourable=True)
-    extra = eurocode.tracks_loaded(check.tracks) - 1.0  # LM71 on the other loaded tracks
-    others = _other_tracks_text(check, phi)
+    extra, others = _other_tracks(check), _other_tracks_text(check, phi)
     # each envelope's arrays read once: (speeds, sections) of the moving load, the statics
     arrays = {key: {var: (ds[var].sel(model="moving", train=key[1]).values,
                           ds[f"{var}_static"].sel(train=key[1]).values) for var, *_ in EFFECTS}
@@ -565,10 +564,16 @@ def section_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     return rows
 
 
+def _other_tracks(check: Check) -> float:
+    """How many tracks' Phi x alpha x LM71 (SW/0) a design value holds besides the one
+    track's dynamic value (EN 1991-2 Table 6.11 as read, rules.tracks_loaded): 0 for one."""
+    return eurocode.tracks_loaded(check.tracks) - 1.0
+
+
 def _other_tracks_text(check: Check, phi: str) -> str:
     """What a design value holds of the other tracks of a deck carrying several (EN 1991-2
     Table 6.11 as read, rules.tracks_loaded), '' for one track."""
-    extra = eurocode.tracks_loaded(check.tracks) - 1.0
+    extra = _other_tracks(check)
     if extra <= 0:
         return ""
     return (f", + {extra:g} x {phi} x alpha x LM71 (SW/0) of the other tracks ({check.tracks} "
@@ -657,8 +662,7 @@ def reaction_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     annex = check.national_annex
     g_inf, g_q = annex.equ_gamma_g_inf, annex.equ_gamma_q
     fav, unfav = own_weight(check, envelopes, True), own_weight(check, envelopes, False)
-    extra = eurocode.tracks_loaded(check.tracks) - 1.0  # LM71 on the other loaded tracks
-    others = _other_tracks_text(check, phi)
+    extra, others = _other_tracks(check), _other_tracks_text(check, phi)
     rows = []
     for j, x in enumerate(first.support_x.values):
         low = high = None
@@ -883,7 +887,7 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
                          annex.speed_factor))  # fmt: skip
         weight = np.asarray(own_weight(check, envelopes, True)["support_reaction"], float)
         # the other loaded tracks' Phi x alpha x LM71 (SW/0) where it lifts (Table 6.11)
-        extra = eurocode.tracks_loaded(check.tracks) - 1.0
+        extra = _other_tracks(check)
         lifted = np.array([extra * _reaction_reference(check, first, j, "support_reaction_min")[0]
                            for j in free])  # fmt: skip
     out = []
