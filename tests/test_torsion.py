@@ -247,7 +247,7 @@ def test_a_two_track_check_names_the_track_and_the_line_and_checks_the_twist(tmp
     LM71 (Table 6.11 as read); a scope row says how each track was loaded."""
     from test_check_signed import _lm71_most_negative
 
-    _, envelopes, rows = _two_track_check(tmp_path)
+    check, envelopes, rows = _two_track_check(tmp_path)
     deck = next(r for r in rows if r["clause"] == "EN 1990 A2.4.4.2.1(4)P")
     assert "loaded, e = " in deck["criterion"] and "largest on edge_" in deck["criterion"]
     twist = [r for r in rows if r["clause"].startswith("EN 1990 A2.4.4.2.2")]
@@ -261,6 +261,13 @@ def test_a_two_track_check_names_the_track_and_the_line_and_checks_the_twist(tmp
     assert lm71 == pytest.approx(hand, rel=1e-3)
     assert twist[0]["value"] >= ds.attrs["dynamic_factor"] * lm71 * (1 - 1e-12)
     assert not [r for r in rows if r["verdict"] == "NOT CHECKED" and "twist" in r["criterion"]]
+    # the twist figure draws what the rows judge: their values are its curves' maxima (the
+    # dynamic curve lacked the rows' (1 + phi''/2))
+    from trainbridge.plots.checks import twist_curves
+
+    _, static, dynamic, loads = twist_curves(check, envelopes)
+    assert loads == "LM71" and static.max() == pytest.approx(twist[0]["value"], rel=1e-12)
+    assert dynamic.max() == pytest.approx(twist[1]["value"], rel=1e-12)
     design = [r for r in rows if r["criterion"].startswith("design bending moment, sagging")]
     assert design and "of the other tracks (2 tracks" in design[0]["criterion"]
     ref = float(ds.lm71_bending_moment_max[design[0]["section"]])

@@ -309,6 +309,31 @@ def _locate_on_deck(rows: list[dict[str, Any]], envelopes) -> None:
                            f"{y:+g} m)")  # fmt: skip
 
 
+def reference_twists(ds) -> list[tuple[str, np.ndarray]]:
+    """The static reference of the deck twist in an envelope file: (load, |twist| at each
+    twist point (m)) of LM71 x alpha (and SW/0 x alpha on a continuous deck), each sign in
+    turn, each track in turn; times Phi (the file's dynamic_factor) it is what the twist
+    row judges and the twist figure draws."""
+    out = []
+    for model, load in (("lm71", "LM71"), ("sw0", "SW/0")):
+        for var in ("twist_max", "twist_min"):
+            if f"{model}_{var}" in ds:
+                out.append((load, np.abs(ds[f"{model}_{var}"].values)))
+    return out
+
+
+def dynamic_twists(check: Check, envelopes):
+    """The trains' dynamic deck twist at the design speeds, per envelope with twist:
+    (variant, train, ds, the larger sign's twist (speeds, twist points; m), the factor
+    1 + phi''/2 (or phi'') on it): what the twist row judges and the twist figure draws."""
+    share = eurocode.irregularity_share(check.track_maintenance)
+    for (variant, train), ds in at_design_speeds(check, envelopes).items():
+        if "twist_max" in ds:
+            values = np.fmax(ds.twist_max.sel(model="moving", train=train).values,
+                             -ds.twist_min.sel(model="moving", train=train).values)  # fmt: skip
+            yield variant, train, ds, values, 1.0 + share * ds.attrs["phi_pp"]
+
+
 def twist_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     """EN 1990 A2.4.4.2.2 on a deck with torsion (PASS/FAIL): the largest deck twist over 3 m
     at the track gauge, t = s (theta(x) - theta(x + 3 m)), each track loaded in turn,
@@ -322,21 +347,16 @@ def twist_rows(check: Check, envelopes) -> list[dict[str, Any]]:
         return []
     annex = check.national_annex
     limit, band = eurocode.twist_limit(check.line_speed_kmh, annex.twist_limits)
-    share, pp, phi = _maintenance_terms(check)
+    _, pp, phi = _maintenance_terms(check)
     factor = first.attrs["dynamic_factor"]
     speed_text = {"t1": "V <= 120 km/h", "t2": "120 < V <= 200 km/h", "t3": "V > 200 km/h"}
     clause = TWIST_CLAUSE
     # static: Phi x alpha x LM71 (SW/0), the most adverse point and sign
     best = (0.0, "LM71", 0.0)
-    for model in ("lm71", "sw0"):
-        for var in ("twist_max", "twist_min"):
-            name = f"{model}_{var}"
-            if name in first:
-                values = np.abs(first[name].values)
-                i = int(np.argmax(values))
-                if factor * values[i] > best[0]:
-                    best = (factor * float(values[i]), model.upper().replace("SW0", "SW/0"),
-                            float(first.twist_point.values[i]))  # fmt: skip
+    for model, values in reference_twists(first):
+        i = int(np.argmax(values))
+        if factor * values[i] > best[0]:
+            best = (factor * float(values[i]), model, float(first.twist_point.values[i]))
     static, load, x = best
     rows = [_row(dict(criterion=f"deck twist over 3 m at the gauge, {phi} x alpha x {load} on "
                                 f"each track in turn ({phi} = {factor:.3f}; largest from x = "
@@ -346,17 +366,11 @@ def twist_rows(check: Check, envelopes) -> list[dict[str, Any]]:
                  math.nan, False)]  # fmt: skip
     # dynamic: the trains, at the design speeds
     dyn = None
-    for (variant, train), ds in at_design_speeds(check, envelopes).items():
-        if "twist_max" not in ds:
-            continue
-        values = np.fmax(
-            ds.twist_max.sel(model="moving", train=train).values,
-            -ds.twist_min.sel(model="moving", train=train).values,
-        )
+    for variant, train, ds, values, on_dynamic in dynamic_twists(check, envelopes):
         if not np.isfinite(values).any():
             continue
         i, k = np.unravel_index(int(np.nanargmax(values)), values.shape)
-        value = (1.0 + share * ds.attrs["phi_pp"]) * float(values[i, k])
+        value = on_dynamic * float(values[i, k])
         if dyn is None or value > dyn[0]:
             dyn = (value, variant, train, float(ds.speed_kmh.values[i]),
                    float(ds.twist_point.values[k]))  # fmt: skip

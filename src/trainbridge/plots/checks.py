@@ -236,34 +236,48 @@ def draw_lines(check, envelopes, summary, governing, out):
             "w + y theta (EN 1990 A2.4.4.2.1(4)P).")  # fmt: skip
 
 
-def draw_twist(check, envelopes, summary, governing, out):
-    """A deck with torsion: the deck twist over 3 m along the deck, Phi x alpha x LM71 (each
-    track in turn) and the trains' dynamic response (the largest over trains, variants and
-    design speeds), against Table A2.7's limit."""
-    from trainbridge.eurocode import rules, verdicts
+def twist_curves(check, envelopes) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+    """The twist figure's curves along the twist points x (m): Phi x the larger static
+    reference, the trains' largest dynamic twist x (1 + phi''/2) (m), and the static loads'
+    names; the twist rows' values are their maxima."""
+    from trainbridge.eurocode import verdicts
 
     ds0 = next(iter(envelopes.values()))
-    phi = ds0.attrs["dynamic_factor"]
-    x = ds0.twist_point.values
+    references = verdicts.reference_twists(ds0)
+    static = ds0.attrs["dynamic_factor"] * np.max([v for _, v in references], axis=0)
+    loads = " / ".join(dict.fromkeys(load for load, _ in references))
+    dynamic = np.zeros(ds0.twist_point.size)
+    for *_, values, on_dynamic in verdicts.dynamic_twists(check, envelopes):
+        dynamic = np.fmax(dynamic, on_dynamic * np.nanmax(values, axis=0))
+    return ds0.twist_point.values, static, dynamic, loads
+
+
+def draw_twist(check, envelopes, summary, governing, out):
+    """A deck with torsion: the deck twist over 3 m along the deck, Phi x alpha x LM71 (SW/0
+    on a continuous deck where larger; each track in turn) and the trains' dynamic response
+    x (1 + phi''/2) (the largest over trains, variants and design speeds): what the twist
+    rows judge (verdicts.reference_twists, dynamic_twists), against Table A2.7's limit."""
+    from trainbridge.eurocode import rules
+
+    x, static, dynamic, loads = twist_curves(check, envelopes)
+    phi = next(iter(envelopes.values())).attrs["dynamic_factor"]
     limit, band = rules.twist_limit(check.line_speed_kmh, check.national_annex.twist_limits)
     fig, (ax,) = new_figure(width=6.2)
-    static = phi * np.maximum(ds0.lm71_twist_max.values, -ds0.lm71_twist_min.values)
-    ax.plot(x, 1e3 * static, color="black", linewidth=1.2, label=f"Φ × α × LM71, Φ = {phi:.3f}")
-    dynamic = np.zeros(x.size)
-    for (_, train), ds in verdicts.at_design_speeds(check, envelopes).items():
-        if "twist_max" in ds:
-            both = np.fmax(ds.twist_max.sel(model="moving", train=train).values,
-                           -ds.twist_min.sel(model="moving", train=train).values)  # fmt: skip
-            dynamic = np.fmax(dynamic, np.nanmax(both, axis=0))
+    ax.plot(x, 1e3 * static, color="black", linewidth=1.2,
+            label=f"Φ × α × {loads}, Φ = {phi:.3f}")  # fmt: skip
+    careful = check.track_maintenance == "careful"
     ax.plot(x, 1e3 * dynamic, color="crimson", linewidth=1.2,
-            label="trains, dynamic (moving loads, design speeds)")  # fmt: skip
+            label=f"trains, dynamic × (1 + {'φ″/2' if careful else 'φ″'}) (moving loads, "
+                  "design speeds)")  # fmt: skip
+    pp = "phi''/2" if careful else "phi''"
     ax.axhline(1e3 * limit, color="black", linestyle="--", linewidth=1.0,
                label=f"{band} = {1e3 * limit:g} mm (EN 1990 Table A2.7)")  # fmt: skip
     decorate(ax, "start of the 3 m, x [m]", "deck twist over 3 m at the gauge [mm]",
              legend_size=6, opaque=True)  # fmt: skip
     finish(fig, out, f"Check {check.name}: the deck twist t = s (theta(x) - theta(x + 3 m)) at "
             "the track gauge along the deck, each track loaded in turn (EN 1990 A2.4.4.2.2): "
-            "Phi x alpha x LM71 and the trains' dynamic response, against Table A2.7.")  # fmt: skip
+            f"Phi x alpha x {loads} and the trains' dynamic response x (1 + {pp}), as the "
+            "twist rows judge them, against Table A2.7.")  # fmt: skip
 
 
 DRAW: dict[str, Callable] = {
