@@ -81,3 +81,40 @@ def test_numba_fallback_job_writes_the_same_file(tmp_path):
         assert list(a.variables) == list(b.variables) and a.attrs == b.attrs
         for var in a.data_vars:
             np.testing.assert_allclose(a[var].values, b[var].values, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("name", ["c", "numba"])
+@pytest.mark.parametrize("deck_of", ["paper", "two-span", "two-track"])
+def test_a_speed_gives_the_same_envelope_whatever_runs_beside_it(kernel, name, deck_of):
+    """The compiled sweep runs speeds several at a time, in the lanes of a vector; a
+    passage's extremes must not depend on which speeds share its pack, on their order or
+    on their passages' lengths (a lane that ends first idles): every speed alone, in the
+    sweep of all, and in the reversed sweep gives the same numbers, bitwise."""
+    from trainbridge.bridges import load_bridge
+    from trainbridge.envelope import Deck, moving_sweep
+    from trainbridge.trains import hslm_a
+
+    if name == "c" and _c_library() is None:
+        pytest.skip("the C kernel was not built")
+    kernel(name)
+    if deck_of == "two-track":
+        from trainbridge.eurocode.checkfile import load_check
+        from trainbridge.eurocode.jobs import variant_deck
+
+        deck = variant_deck(load_check("config/checks/two_track_25m.yaml"), "lower")[1]
+    else:
+        deck = Deck.of(load_bridge(TWO_SPAN if deck_of == "two-span" else
+                                   "config/bridges/liu2009.yaml"))  # fmt: skip
+    speeds = np.array([150.0, 331.0, 212.0, 270.0, 180.5, 299.0, 244.0]) / 3.6  # not 4 n
+    train, dt = hslm_a("hslm-a4"), 1e-3
+    together = moving_sweep(deck, train, speeds, dt, recursion="exact", crossings=True)
+    backwards = moving_sweep(deck, train, speeds[::-1], dt, recursion="exact", crossings=True)
+    for s, speed in enumerate(speeds):
+        alone = moving_sweep(deck, train, speeds[s : s + 1], dt, recursion="exact",
+                             crossings=True)  # fmt: skip
+        for key, value in alone.items():
+            if key.endswith("_static"):  # the train's, not the passage's
+                continue
+            np.testing.assert_array_equal(together[key][s], value[0], err_msg=(key, speed))
+            np.testing.assert_array_equal(backwards[key][-1 - s], value[0],
+                                          err_msg=(key, speed))  # fmt: skip

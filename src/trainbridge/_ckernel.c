@@ -296,8 +296,11 @@ int newmark_kernel(
  * block a line's points are visited only where its bound beats its maximum so far. Only
  * points that cannot beat the maximum are skipped, so the result is the maximum over every
  * step and point, bitwise (the same |a| values; a maximum does not depend on the order).
- * scratch: (n_steps + n_tail + 1) x n. Section forces (n_e effects): at every step up to
- * n_steps, e_table (2 n_x, 2 n_e, float, on the grid of step dx / 2, which holds every
+ * The speeds run LANES at a time (sweep_pack): their recursions, low-pass, output-point
+ * maxima and deck bounds in the lanes of a vector, each lane the operations of one speed in
+ * the order of the numba twin's scalar loop (so the same values, bitwise: tested); the
+ * section forces and the deck search speed by speed.
+ * Section forces (n_e effects): at every step up to n_steps, e_table (2 n_x, 2 n_e, float, on the grid of step dx / 2, which holds every
  * HSLM-A axle: the train's static effects less the modes' quasi-static share
  * sum_i r_ei G_i / w_i^2, just right of x_j and just left of x_j+1, interpolated
  * between the two) plus sum_i r_ei q_i with
@@ -329,223 +332,315 @@ static int by_key_descending(const void *a, const void *b) {
     return (x < y) - (x > y);
 }
 
+/* Speeds advanced together, one per lane of a vector (a tuning constant: no effect on any
+   value; every lane runs the scalar operations of one speed, in the same order). */
+#define LANES 4
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi" /* the vectors never cross a library boundary */
+#endif
+typedef double vd __attribute__((vector_size(8 * LANES)));
+typedef int64_t vi __attribute__((vector_size(8 * LANES)));
+
+static inline vi splat_i(int64_t x) {
+    vi v;
+    for (int l = 0; l < LANES; l++) v[l] = x;
+    return v;
+}
+
+static inline vd splat(double x) {
+    vd v;
+    for (int l = 0; l < LANES; l++) v[l] = x;
+    return v;
+}
+
+/* a where mask (all bits set), else b; |a| (macros: no vector crosses a call) */
+#define pick(mask, a, b) ((vd)(((vi)(a) & (mask)) | ((vi)(b) & ~(mask))))
+#define vabs(a) ((vd)((vi)(a) & splat_i(INT64_MAX)))
+
+/* One pack of up to LANES speeds (speeds[p0 .. p0 + n_p)) through moving_sweep's passage:
+ * see moving_sweep. The speeds' recursions, low-pass and bounds run in the lanes of vd
+ * (the last pack's unused lanes repeat its last speed, and are dropped); the section
+ * forces, their crossings and the deck search per speed. */
+/* Built twice where the compiler can: for AVX2 (four lanes in one instruction) and for any
+   x86-64 (two), the one the processor supports chosen when the library loads; the same
+   operations in both, so the same values. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define PACK_TARGETS __attribute__((target_clones("avx2", "default")))
+#else
+#define PACK_TARGETS
+#endif
+
+PACK_TARGETS static void sweep_pack(
+    double dt, int64_t n, const vd *restrict cb, int64_t n_x, double dx,
+    const double *restrict g_table, int64_t p0, int64_t n_p, const double *speeds,
+    const int64_t *n_steps, int64_t n_tail, const double *restrict phi_out, int64_t n_l,
+    int64_t n_g, const double *restrict phi_grid, const double *restrict grid_bound,
+    const double *restrict grid_peak, int64_t n_sec, const double *sos, vd *restrict rows,
+    double *u_max, double *a_max, double *a_deck, int64_t n_e, const float *restrict e_table,
+    const double *restrict e_modal_t, double *restrict e_max, double *restrict e_min,
+    const int64_t *restrict block_ptr, const int64_t *restrict block_mode, int64_t n_ev,
+    const int64_t *restrict ev_row, const int64_t *restrict ev_eff, vd *restrict state,
+    double *restrict hi, double *restrict lo, double *restrict bounds, double *restrict best,
+    double *restrict acc_l, DeckBlock *restrict order, int64_t max_b) {
+    const vd *b0 = cb, *b1 = b0 + n, *b2 = b1 + n, *d0 = b2 + n, *d1 = d0 + n, *d2 = d1 + n;
+    const vd *c1 = d2 + n, *c2 = c1 + n;
+    vd *restrict q1 = state, *restrict q2 = q1 + n, *restrict w1 = q2 + n, *restrict w2 = w1 + n;
+    vd *restrict f1 = w2 + n, *restrict f2 = f1 + n, *restrict zi = f2 + n; /* (n_sec, 2, n) */
+    int64_t sp[LANES], total[LANES], p_ev[LANES], k_max = 0;
+    double step_x[LANES];
+    vi steps_v, total_v;
+    vd u_best = splat(0.0), a_best = splat(0.0);
+    for (int l = 0; l < LANES; l++) {
+        sp[l] = p0 + (l < n_p ? l : n_p - 1);
+        total[l] = n_steps[sp[l]] + n_tail;
+        step_x[l] = speeds[sp[l]] * dt / dx;
+        steps_v[l] = n_steps[sp[l]];
+        total_v[l] = total[l];
+        p_ev[l] = 0; /* the next crossing */
+        if (total[l] > k_max) k_max = total[l];
+    }
+    for (int64_t i = 0; i < n; i++) {
+        q1[i] = q2[i] = w1[i] = w2[i] = f1[i] = f2[i] = splat(0.0);
+        rows[i] = splat(0.0);
+    }
+    for (int64_t e = 0; e < LANES * n_e; e++) hi[e] = lo[e] = 0.0;
+    for (int64_t k = 1; k <= k_max; k++) {
+        vd frac, keep;
+        int64_t j[LANES];
+        for (int l = 0; l < LANES; l++) {
+            const double x = k * step_x[l];
+            j[l] = (int64_t)(x + 1e-9); /* a point of the grid, to rounding, is on it */
+            const double fr = x - (double)j[l];
+            frac[l] = fr < 0.0 ? 0.0 : fr;
+            /* past the table: no load (frac, g0 and g1 of row 0 are then unused) */
+            const int on = j[l] + 1 < n_x;
+            keep[l] = on ? 1.0 : 0.0;
+            if (!on) j[l] = 0;
+            /* the modal load's row PREFETCH_STEPS ahead (no effect on any value) */
+            const int64_t ja = (int64_t)((k + PREFETCH_STEPS) * step_x[l] + 1e-9);
+            if (ja + 1 < n_x) __builtin_prefetch(g_table + ja * n, 0, 1);
+        }
+        const vi on_v = (vi)(keep > splat(0.5));
+        const vd one_minus = splat(1.0) - frac;
+        vd u = splat(0.0);
+        vd *row = rows + k * n;
+        for (int64_t i = 0; i < n; i++) {
+            vd g0, g1;
+            for (int l = 0; l < LANES; l++) {
+                g0[l] = g_table[j[l] * n + i];
+                g1[l] = g_table[(j[l] + 1) * n + i];
+            }
+            const vd f = pick(on_v, one_minus * g0 + frac * g1, splat(0.0));
+            const vd q = b0[i] * f + b1[i] * f1[i] + b2[i] * f2[i] - c1[i] * q1[i] -
+                         c2[i] * q2[i];
+            const vd a = d0[i] * f + d1[i] * f1[i] + d2[i] * f2[i] - c1[i] * w1[i] -
+                         c2[i] * w2[i];
+            f2[i] = f1[i];
+            f1[i] = f;
+            q2[i] = q1[i];
+            q1[i] = q;
+            w2[i] = w1[i];
+            w1[i] = a;
+            u += splat(phi_out[i]) * q;
+            row[i] = a;
+        }
+        const vi counted = (vi)(splat_i(k) <= steps_v);
+        u_best = pick(counted & (vi)(u > u_best), u, u_best);
+        if (!n_e) continue;
+        for (int l = 0; l < n_p; l++) { /* a repeated speed's lanes: no sections */
+            if (k > n_steps[sp[l]]) continue;
+            /* section forces: the table's static part (the modes' quasi-static share
+               already taken out) plus the modal sum of q; every effect at once */
+            double *restrict h = hi + l * n_e, *restrict w = lo + l * n_e;
+            const double x = k * step_x[l];
+            /* row j: the static part just right of x_j (A) and just left of x_j+1 (B), so
+               that a jump on the grid (an axle crossing a section, entering or leaving) is
+               not spread over the interval */
+            const double xe = 2.0 * x; /* e_table's step is dx / 2 */
+            const int64_t je = (int64_t)(xe + 1e-9);
+            /* the row PREFETCH_STEPS steps ahead, from memory into the cache while this step
+               computes (the table is larger than the cache; no effect on any value) */
+            const int64_t ahead = (int64_t)(2.0 * (k + PREFETCH_STEPS) * step_x[l] + 1e-9);
+            if (ahead + 1 < 2 * n_x) {
+                const char *row_ahead = (const char *)(e_table + ahead * 2 * n_e);
+                for (int64_t byte = 0; byte < 2 * n_e * (int64_t)sizeof(float); byte += 64)
+                    __builtin_prefetch(row_ahead + byte, 0, 1);
+            }
+            const double fe = xe - (double)je > 0.0 ? xe - (double)je : 0.0;
+            const int on_e = je + 1 < 2 * n_x;
+            const float *t0 = on_e ? e_table + je * 2 * n_e : e_table, *t1 = t0 + n_e;
+            for (int64_t e0 = 0; e0 < n_e; e0 += 4) {
+                double v[4];
+                for (int b = 0; b < 4; b++)
+                    v[b] = on_e ? (1.0 - fe) * t0[e0 + b] + fe * t1[e0 + b] : 0.0;
+                /* the modes of this block's effects: an exact zero adds nothing */
+                for (int64_t m = block_ptr[e0 / 4]; m < block_ptr[e0 / 4 + 1]; m++) {
+                    const int64_t i = block_mode[m];
+                    const double *r = e_modal_t + i * n_e + e0;
+                    const double qi = q1[i][l];
+                    for (int b = 0; b < 4; b++) v[b] += r[b] * qi;
+                }
+                for (int b = 0; b < 4; b++) { /* not fmax: a libm call without -ffast-math */
+                    h[e0 + b] = v[b] > h[e0 + b] ? v[b] : h[e0 + b];
+                    w[e0 + b] = v[b] < w[e0 + b] ? v[b] : w[e0 + b];
+                }
+            }
+            /* the crossings in this step (rows of e_table, sorted): where an axle crosses a
+               break of an effect (a jump, a kink), both sides, with the modes' share
+               interpolated linearly in time to the crossing */
+            const double xe_prev = 2.0 * (double)(k - 1) * step_x[l];
+            while (p_ev[l] < n_ev && (double)ev_row[p_ev[l]] <= xe + 1e-9) {
+                const int64_t r = ev_row[p_ev[l]], e = ev_eff[p_ev[l]];
+                p_ev[l]++;
+                double t = xe > xe_prev ? ((double)r - xe_prev) / (xe - xe_prev) : 1.0;
+                t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+                double m = 0.0;
+                for (int64_t i = 0; i < n; i++)
+                    m += e_modal_t[i * n_e + e] * (q2[i][l] + t * (q1[i][l] - q2[i][l]));
+                const double right = e_table[r * 2 * n_e + e] + m;
+                const double left = (r >= 1 ? e_table[(r - 1) * 2 * n_e + n_e + e] : 0.0) + m;
+                const double top = right > left ? right : left;
+                const double bottom = right < left ? right : left;
+                h[e] = top > h[e] ? top : h[e];
+                w[e] = bottom < w[e] ? bottom : w[e];
+            }
+        }
+    }
+    /* zero-phase low-pass: the sections one after the other (transposed direct form II,
+       every mode at once), forward over each speed's steps 0..total, then the same
+       backward from its total: a lane past its total keeps its filter at rest */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int64_t c = 0; c < n_sec; c++) {
+            const vd s0 = splat(sos[6 * c]), s1 = splat(sos[6 * c + 1]);
+            const vd s2 = splat(sos[6 * c + 2]), e1 = splat(sos[6 * c + 4]);
+            const vd e2 = splat(sos[6 * c + 5]);
+            vd *restrict z1 = zi, *restrict z2 = zi + n;
+            for (int64_t i = 0; i < n; i++) z1[i] = z2[i] = splat(0.0);
+            for (int64_t kk = 0; kk <= k_max; kk++) {
+                const int64_t k = pass == 0 ? kk : k_max - kk;
+                const vi live = (vi)(splat_i(k) <= total_v);
+                vd *row = rows + k * n;
+                for (int64_t i = 0; i < n; i++) {
+                    const vd y = row[i];
+                    const vd out = s0 * y + z1[i];
+                    z1[i] = pick(live, s1 * y - e1 * out + z2[i], splat(0.0));
+                    z2[i] = pick(live, s2 * y - e2 * out, splat(0.0));
+                    row[i] = pick(live, out, y);
+                }
+            }
+        }
+    }
+    /* the output point's largest |a|, and each step's bound on each line (see above) */
+    int64_t n_k[LANES], n_b[LANES];
+    for (int l = 0; l < LANES; l++) {
+        n_k[l] = n_steps[sp[l]] + 1;
+        n_b[l] = (n_k[l] + DECK_BLOCK - 1) / DECK_BLOCK;
+        for (int64_t b = 0; b < n_b[l]; b++) {
+            order[l * max_b + b].key = 0.0;
+            order[l * max_b + b].block = b;
+        }
+    }
+    vd peak_v[n_l > 0 ? n_l * n : 1];
+    for (int64_t c = 0; c < n_l * n; c++) peak_v[c] = splat(grid_peak[c]);
+    const int64_t k_top = k_max - n_tail; /* the largest n_steps of the pack */
+    for (int64_t k = 0; k <= k_top; k++) {
+        const vd *acc = rows + k * n;
+        const vi counted = (vi)(splat_i(k) <= steps_v);
+        vd a = splat(0.0), norm = splat(0.0);
+        for (int64_t i = 0; i < n; i++) a += splat(phi_out[i]) * acc[i];
+        a = vabs(a);
+        a_best = pick(counted & (vi)(a > a_best), a, a_best);
+        for (int64_t i = 0; i < n; i++) norm += acc[i] * acc[i];
+        for (int l = 0; l < LANES; l++) norm[l] = sqrt(norm[l]);
+        for (int64_t ln = 0; ln < n_l; ln++) {
+            vd sum = splat(0.0);
+            for (int64_t i = 0; i < n; i++) sum += peak_v[ln * n + i] * vabs(acc[i]);
+            const vd by_norm = splat(grid_bound[ln]) * norm;
+            const vd bound = pick((vi)(sum < by_norm), sum, by_norm);
+            for (int l = 0; l < LANES; l++) {
+                if (k >= n_k[l]) continue;
+                bounds[(l * (k_top + 1) + k) * n_l + ln] = bound[l];
+                DeckBlock *block = order + l * max_b + k / DECK_BLOCK;
+                if (bound[l] > block->key) block->key = bound[l];
+            }
+        }
+    }
+    for (int l = 0; l < n_p; l++) {
+        const int64_t s = sp[l];
+        for (int64_t e = 0; e < n_e; e++) {
+            e_max[s * n_e + e] = hi[l * n_e + e];
+            e_min[s * n_e + e] = lo[l * n_e + e];
+        }
+        /* the deck maximum on each line, best first (see above) */
+        DeckBlock *ord = order + l * max_b;
+        const double *bnd = bounds + l * (k_top + 1) * n_l;
+        for (int64_t ln = 0; ln < n_l; ln++) best[ln] = a_best[l];
+        qsort(ord, (size_t)n_b[l], sizeof *ord, by_key_descending);
+        for (int64_t b = 0; b < n_b[l]; b++) {
+            double least = best[0];
+            for (int64_t ln = 1; ln < n_l; ln++)
+                if (best[ln] < least) least = best[ln];
+            if (ord[b].key <= least) break; /* no later block can beat any line */
+            const int64_t k0 = ord[b].block * DECK_BLOCK;
+            const int64_t k1 = k0 + DECK_BLOCK < n_k[l] ? k0 + DECK_BLOCK : n_k[l];
+            for (int64_t k = k0; k < k1; k++) {
+                for (int64_t i = 0; i < n; i++) acc_l[i] = rows[k * n + i][l];
+                for (int64_t ln = 0; ln < n_l; ln++) {
+                    if (bnd[k * n_l + ln] <= best[ln]) continue;
+                    const double *grid = phi_grid + ln * n_g * n;
+                    for (int64_t g = 0; g < n_g; g++) {
+                        double a = 0.0;
+                        for (int64_t i = 0; i < n; i++) a += grid[g * n + i] * acc_l[i];
+                        if (fabs(a) > best[ln]) best[ln] = fabs(a);
+                    }
+                }
+            }
+        }
+        u_max[s] = u_best[l];
+        a_max[s] = a_best[l];
+        for (int64_t ln = 0; ln < n_l; ln++) a_deck[s * n_l + ln] = best[ln];
+    }
+}
+
 int moving_sweep(
     double dt, int64_t n, const double *restrict coef, int64_t n_x, double dx,
     const double *restrict g_table, int64_t n_s, const double *speeds, const int64_t *n_steps,
     int64_t n_tail, const double *restrict phi_out, int64_t n_l, int64_t n_g,
     const double *restrict phi_grid, const double *restrict grid_bound,
-    const double *restrict grid_peak, int64_t n_sec, const double *sos, double *restrict scratch,
-    double *u_max, double *a_max, double *a_deck, int64_t n_e, const float *restrict e_table,
+    const double *restrict grid_peak, int64_t n_sec, const double *sos, double *u_max,
+    double *a_max, double *a_deck, int64_t n_e, const float *restrict e_table,
     const double *restrict e_modal_t, double *restrict e_max, double *restrict e_min,
     const int64_t *restrict block_ptr, const int64_t *restrict block_mode, int64_t n_ev,
     const int64_t *restrict ev_row, const int64_t *restrict ev_eff) {
     int64_t max_k = 1;
     for (int64_t s = 0; s < n_s; s++)
-        if (n_steps[s] + 1 > max_k) max_k = n_steps[s] + 1;
+        if (n_steps[s] + n_tail + 1 > max_k) max_k = n_steps[s] + n_tail + 1;
     const int64_t max_b = (max_k + DECK_BLOCK - 1) / DECK_BLOCK;
-    double *mem = calloc(14 * (size_t)n + 2 * (size_t)n_sec * n + 3 * (size_t)n_e +
-                             (size_t)max_k * n_l + (size_t)n_l + 1,
+    const size_t n_vd = 8 * (size_t)n + 6 * (size_t)n + 2 * (size_t)n_sec * n + (size_t)max_k * n;
+    vd *vmem = aligned_alloc(sizeof(vd), (n_vd + 1) * sizeof(vd));
+    double *mem = calloc(2 * LANES * (size_t)n_e + LANES * (size_t)max_k * n_l + (size_t)n_l +
+                             (size_t)n + 1,
                          sizeof(double));
-    DeckBlock *order = malloc((size_t)max_b * sizeof(DeckBlock));
-    if (!mem || !order) {
+    DeckBlock *order = malloc(LANES * (size_t)max_b * sizeof(DeckBlock));
+    if (!vmem || !mem || !order) {
+        free(vmem);
         free(mem);
         free(order);
         return 2;
     }
-    double *restrict b0 = mem, *restrict b1 = b0 + n, *restrict b2 = b1 + n;
-    double *restrict d0 = b2 + n, *restrict d1 = d0 + n, *restrict d2 = d1 + n;
-    double *restrict c1 = d2 + n, *restrict c2 = c1 + n;
-    double *restrict q1 = c2 + n, *restrict q2 = q1 + n, *restrict w1 = q2 + n;
-    double *restrict w2 = w1 + n, *restrict f1 = w2 + n, *restrict f2 = f1 + n;
-    double *restrict zi = f2 + n; /* filter states, (n_sec, 2, n) */
-    double *restrict hi = zi + 2 * n_sec * n, *restrict lo = hi + n_e;
-    double *restrict bounds = lo + n_e;              /* (max_k, n_l) */
-    double *restrict best = bounds + max_k * n_l;    /* (n_l) */
-    for (int64_t i = 0; i < n; i++) { /* one array per coefficient: the loop vectorises */
-        const double *r = coef + 8 * i;
-        b0[i] = r[0];
-        b1[i] = r[1];
-        b2[i] = r[2];
-        d0[i] = r[3];
-        d1[i] = r[4];
-        d2[i] = r[5];
-        c1[i] = r[6];
-        c2[i] = r[7];
+    vd *cb = vmem, *state = cb + 8 * n, *rows = state + 6 * n + 2 * n_sec * n;
+    for (int64_t i = 0; i < n; i++) /* one vector per coefficient and mode, every lane alike */
+        for (int c = 0; c < 8; c++) cb[c * n + i] = splat(coef[8 * i + c]);
+    double *hi = mem, *lo = hi + LANES * n_e, *bounds = lo + LANES * n_e;
+    double *best = bounds + LANES * max_k * n_l, *acc_l = best + n_l;
+    for (int64_t p0 = 0; p0 < n_s; p0 += LANES) {
+        const int64_t n_p = n_s - p0 < LANES ? n_s - p0 : LANES;
+        sweep_pack(dt, n, cb, n_x, dx, g_table, p0, n_p, speeds, n_steps, n_tail, phi_out, n_l,
+                   n_g, phi_grid, grid_bound, grid_peak, n_sec, sos, rows, u_max, a_max, a_deck,
+                   n_e, e_table, e_modal_t, e_max, e_min, block_ptr, block_mode, n_ev, ev_row,
+                   ev_eff, state, hi, lo, bounds, best, acc_l, order, max_b);
     }
-    for (int64_t s = 0; s < n_s; s++) {
-        const int64_t total = n_steps[s] + n_tail;
-        const double step_x = speeds[s] * dt / dx;
-        double u_best = 0.0;
-        for (int64_t i = 0; i < n; i++) {
-            q1[i] = q2[i] = w1[i] = w2[i] = f1[i] = f2[i] = 0.0;
-            scratch[i] = 0.0;
-        }
-        for (int64_t c = 0; c < 2 * n_sec * n; c++) zi[c] = 0.0;
-        for (int64_t e = 0; e < n_e; e++) hi[e] = lo[e] = 0.0;
-        int64_t p_ev = 0; /* the next crossing */
-        for (int64_t k = 1; k <= total; k++) {
-            double x = k * step_x;
-            int64_t j = (int64_t)(x + 1e-9); /* a point of the grid, to rounding, is on it */
-            double frac = x - (double)j;
-            if (frac < 0.0) frac = 0.0;
-            const double *g0 = g_table + j * n, *g1 = g0 + n;
-            int on = j + 1 < n_x;
-            { /* the modal load's row PREFETCH_STEPS ahead (no effect on any value) */
-                const int64_t ja = (int64_t)((k + PREFETCH_STEPS) * step_x + 1e-9);
-                if (ja + 1 < n_x) __builtin_prefetch(g_table + ja * n, 0, 1);
-            }
-            double u = 0.0;
-            double *row = scratch + k * n;
-            for (int64_t i = 0; i < n; i++) {
-                double f = on ? (1.0 - frac) * g0[i] + frac * g1[i] : 0.0;
-                double q = b0[i] * f + b1[i] * f1[i] + b2[i] * f2[i] - c1[i] * q1[i] -
-                           c2[i] * q2[i];
-                double a = d0[i] * f + d1[i] * f1[i] + d2[i] * f2[i] - c1[i] * w1[i] -
-                           c2[i] * w2[i];
-                f2[i] = f1[i];
-                f1[i] = f;
-                q2[i] = q1[i];
-                q1[i] = q;
-                w2[i] = w1[i];
-                w1[i] = a;
-                u += phi_out[i] * q;
-                row[i] = a;
-            }
-            if (k <= n_steps[s] && u > u_best) u_best = u;
-            /* section forces: the table's static part (the modes' quasi-static share
-               already taken out) plus the modal sum of q; every effect at once */
-            if (n_e && k <= n_steps[s]) { /* n_e a multiple of 4: fixed-size blocks */
-                /* row j: the static part just right of x_j (A) and just left of x_j+1 (B),
-                   so that a jump on the grid (an axle crossing a section, entering or
-                   leaving) is not spread over the interval */
-                const double xe = 2.0 * x; /* e_table's step is dx / 2 */
-                const int64_t je = (int64_t)(xe + 1e-9);
-                /* the row PREFETCH_STEPS steps ahead, from memory into the cache while this
-                   step computes (the table is larger than the cache; no effect on any value) */
-                const int64_t ahead = (int64_t)(2.0 * (k + PREFETCH_STEPS) * step_x + 1e-9);
-                if (ahead + 1 < 2 * n_x) {
-                    const char *row_ahead = (const char *)(e_table + ahead * 2 * n_e);
-                    for (int64_t byte = 0; byte < 2 * n_e * (int64_t)sizeof(float); byte += 64)
-                        __builtin_prefetch(row_ahead + byte, 0, 1);
-                }
-                const double fe = xe - (double)je > 0.0 ? xe - (double)je : 0.0;
-                const int on_e = je + 1 < 2 * n_x;
-                const float *t0 = on_e ? e_table + je * 2 * n_e : e_table, *t1 = t0 + n_e;
-                for (int64_t e0 = 0; e0 < n_e; e0 += 4) {
-                    double v[4];
-                    for (int b = 0; b < 4; b++)
-                        v[b] = on_e ? (1.0 - fe) * t0[e0 + b] + fe * t1[e0 + b] : 0.0;
-                    /* the modes of this block's effects: an exact zero adds nothing */
-                    for (int64_t m = block_ptr[e0 / 4]; m < block_ptr[e0 / 4 + 1]; m++) {
-                        const int64_t i = block_mode[m];
-                        const double *r = e_modal_t + i * n_e + e0;
-                        const double qi = q1[i];
-                        for (int b = 0; b < 4; b++) v[b] += r[b] * qi;
-                    }
-                    for (int b = 0; b < 4; b++) { /* not fmax: a libm call without -ffast-math */
-                        hi[e0 + b] = v[b] > hi[e0 + b] ? v[b] : hi[e0 + b];
-                        lo[e0 + b] = v[b] < lo[e0 + b] ? v[b] : lo[e0 + b];
-                    }
-                }
-                /* the crossings in this step (rows of e_table, sorted): where an axle
-                   crosses a break of an effect (a jump, a kink), both sides, with the
-                   modes' share interpolated linearly in time to the crossing */
-                const double xe_prev = 2.0 * (double)(k - 1) * step_x;
-                while (p_ev < n_ev && (double)ev_row[p_ev] <= xe + 1e-9) {
-                    const int64_t r = ev_row[p_ev], e = ev_eff[p_ev];
-                    p_ev++;
-                    double w = xe > xe_prev ? ((double)r - xe_prev) / (xe - xe_prev) : 1.0;
-                    w = w < 0.0 ? 0.0 : (w > 1.0 ? 1.0 : w);
-                    double m = 0.0;
-                    for (int64_t i = 0; i < n; i++)
-                        m += e_modal_t[i * n_e + e] * (q2[i] + w * (q1[i] - q2[i]));
-                    const double right = e_table[r * 2 * n_e + e] + m;
-                    const double left = (r >= 1 ? e_table[(r - 1) * 2 * n_e + n_e + e] : 0.0) + m;
-                    const double top = right > left ? right : left;
-                    const double bottom = right < left ? right : left;
-                    hi[e] = top > hi[e] ? top : hi[e];
-                    lo[e] = bottom < lo[e] ? bottom : lo[e];
-                }
-            }
-        }
-        for (int64_t e = 0; e < n_e; e++) {
-            e_max[s * n_e + e] = hi[e];
-            e_min[s * n_e + e] = lo[e];
-        }
-        /* zero-phase low-pass: the sections one after the other (transposed direct form
-           II, every mode at once), forward, then the same backward */
-        for (int pass = 0; pass < 2; pass++) {
-            for (int64_t c = 0; c < n_sec; c++) {
-                const double s0 = sos[6 * c], s1 = sos[6 * c + 1], s2 = sos[6 * c + 2];
-                const double e1 = sos[6 * c + 4], e2 = sos[6 * c + 5];
-                double *restrict z1 = zi, *restrict z2 = zi + n;
-                for (int64_t i = 0; i < n; i++) z1[i] = z2[i] = 0.0;
-                for (int64_t kk = 0; kk <= total; kk++) {
-                    double *row = scratch + (pass == 0 ? kk : total - kk) * n;
-                    for (int64_t i = 0; i < n; i++) {
-                        double y = row[i];
-                        double out = s0 * y + z1[i];
-                        z1[i] = s1 * y - e1 * out + z2[i];
-                        z2[i] = s2 * y - e2 * out;
-                        row[i] = out;
-                    }
-                }
-            }
-        }
-        double a_best = 0.0;
-        for (int64_t k = 0; k <= n_steps[s]; k++) {
-            double a = 0.0;
-            for (int64_t i = 0; i < n; i++) a += phi_out[i] * scratch[k * n + i];
-            if (fabs(a) > a_best) a_best = fabs(a);
-        }
-        /* the deck maximum on each line, best first (see above) */
-        const int64_t n_k = n_steps[s] + 1, n_b = (n_k + DECK_BLOCK - 1) / DECK_BLOCK;
-        for (int64_t l = 0; l < n_l; l++) best[l] = a_best;
-        for (int64_t b = 0; b < n_b; b++) {
-            order[b].key = 0.0;
-            order[b].block = b;
-        }
-        for (int64_t k = 0; k < n_k; k++) {
-            const double *acc = scratch + k * n;
-            double norm = 0.0;
-            for (int64_t i = 0; i < n; i++) norm += acc[i] * acc[i];
-            norm = sqrt(norm);
-            DeckBlock *block = order + k / DECK_BLOCK;
-            for (int64_t l = 0; l < n_l; l++) {
-                const double *peak = grid_peak + l * n;
-                double sum = 0.0;
-                for (int64_t i = 0; i < n; i++) sum += peak[i] * fabs(acc[i]);
-                const double by_norm = grid_bound[l] * norm;
-                const double bound = sum < by_norm ? sum : by_norm;
-                bounds[k * n_l + l] = bound;
-                if (bound > block->key) block->key = bound;
-            }
-        }
-        qsort(order, (size_t)n_b, sizeof *order, by_key_descending);
-        for (int64_t b = 0; b < n_b; b++) {
-            double least = best[0];
-            for (int64_t l = 1; l < n_l; l++)
-                if (best[l] < least) least = best[l];
-            if (order[b].key <= least) break; /* no later block can beat any line */
-            const int64_t k0 = order[b].block * DECK_BLOCK;
-            const int64_t k1 = k0 + DECK_BLOCK < n_k ? k0 + DECK_BLOCK : n_k;
-            for (int64_t k = k0; k < k1; k++) {
-                const double *acc = scratch + k * n;
-                for (int64_t l = 0; l < n_l; l++) {
-                    if (bounds[k * n_l + l] <= best[l]) continue;
-                    const double *grid = phi_grid + l * n_g * n;
-                    for (int64_t g = 0; g < n_g; g++) {
-                        double a = 0.0;
-                        for (int64_t i = 0; i < n; i++) a += grid[g * n + i] * acc[i];
-                        if (fabs(a) > best[l]) best[l] = fabs(a);
-                    }
-                }
-            }
-        }
-        u_max[s] = u_best;
-        a_max[s] = a_best;
-        for (int64_t l = 0; l < n_l; l++) a_deck[s * n_l + l] = best[l];
-    }
+    free(vmem);
     free(mem);
     free(order);
     return 0;

@@ -245,8 +245,10 @@ def _newmark_kernel(
 def _moving_sweep(dt, coef, dx, g_table, speeds, n_steps, n_tail, phi_out, phi_grid,
                   grid_bound, grid_peak, sos, scratch, e_table, e_modal_t, block_ptr,
                   block_mode, ev_row, ev_eff):  # fmt: skip
-    """The moving-load speed sweep (see moving_sweep in _ckernel.c, its line-by-line twin:
-    each mode's two recursions with the coefficients coef (n, 8) of
+    """The moving-load speed sweep (see moving_sweep in _ckernel.c; its twin speed by speed,
+    the same operations in the same order, where the C loop runs several speeds in the lanes
+    of a vector; scratch: (n_steps.max() + n_tail + 1, n), this loop's rows): each mode's
+    two recursions with the coefficients coef (n, 8) of
     integrator.modal_recursion; the deck maximum on each of the grid_bound.size lines of
     phi_grid searched best first; the crossings ev_row, ev_eff read at the crossing)."""
     n = coef.shape[0]

@@ -179,7 +179,7 @@ def _c_library():
         ctypes.c_int, _F8, _F8, _F8, _F8,
     ]  # fmt: skip
     lib.moving_sweep.argtypes = [f8, i8, _F8, i8, f8, _F8, i8, _F8, _I8, i8, _F8, i8, i8,
-                                 _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8, _F8, i8, _F4, _F8, _F8,
+                                 _F8, _F8, _F8, i8, _F8, _F8, _F8, _F8, i8, _F4, _F8, _F8,
                                  _F8, _I8, _I8, i8, _I8, _I8]  # fmt: skip
     lib.static_table.argtypes = [i8, i8, _F8, _F8, i8, _I8, _F8, _F8, i8, _F4, _F8, _F8]
     for fn in (lib.newmark_kernel, lib.moving_sweep, lib.static_table):
@@ -190,8 +190,9 @@ def _c_library():
 def _moving_sweep_c(dt, coef, dx, table, speeds, steps, n_tail, phi_out, phi_grid,
                     bound, peak, sos, scratch, e_table, e_modal_t, block_ptr, block_mode,
                     ev_row, ev_eff):  # fmt: skip
-    """The compiled moving-load sweep (arguments as _numba_kernel._moving_sweep): `table`
-    holds G and then the static part of the e_modal_t.shape[1] section forces, per row."""
+    """The compiled moving-load sweep (arguments as _numba_kernel._moving_sweep, but for
+    `scratch`: the compiled loop keeps its own rows, several speeds at once): `table` holds
+    G and then the static part of the e_modal_t.shape[1] section forces, per row."""
     n_s, n_e, n_l = speeds.size, e_modal_t.shape[1], bound.size
     u_max, a_max, a_deck = np.zeros(n_s), np.zeros(n_s), np.zeros((n_s, n_l))
     e_max, e_min = np.zeros((n_s, n_e)), np.zeros((n_s, n_e))
@@ -200,8 +201,8 @@ def _moving_sweep_c(dt, coef, dx, table, speeds, steps, n_tail, phi_out, phi_gri
         np.ascontiguousarray(table), n_s,
         np.ascontiguousarray(speeds), np.ascontiguousarray(steps), n_tail, phi_out, n_l,
         phi_grid.shape[0] // n_l, np.ascontiguousarray(phi_grid), np.ascontiguousarray(bound),
-        np.ascontiguousarray(peak), sos.shape[0], np.ascontiguousarray(sos), scratch, u_max,
-        a_max, a_deck, n_e,
+        np.ascontiguousarray(peak), sos.shape[0], np.ascontiguousarray(sos), u_max, a_max,
+        a_deck, n_e,
         np.ascontiguousarray(e_table, dtype=np.float32), np.ascontiguousarray(e_modal_t), e_max,
         e_min, np.ascontiguousarray(block_ptr, dtype=np.int64),
         np.ascontiguousarray(block_mode, dtype=np.int64), ev_row.size,
