@@ -14,7 +14,8 @@ Two paths give the same numbers (tested to 0.1 %; in practice ~1e-6):
   an independent oscillator driven by G_n(x) = sum_w P_w phi_n(x - o_w), the modal load as a
   function of the front axle's position x. G does not depend on the speed: it is tabulated
   once per train (`modal_load_table`), and each speed only samples it at x = v k dt. The
-  sweep runs in one compiled loop (`moving_sweep` of `_ckernel.c`, or its numba twin), each
+  sweep runs in one compiled loop (`moving_sweep` of `_ckernel.c`, four speeds at a time in
+  the lanes of a vector, or its numba twin speed by speed: the same numbers), each
   mode advanced by two recursions (q and q''): by default Newmark's update as the
   equivalent bilinear map (the coupled kernel's sequence, with its period error), or
   `recursion='exact'`, exact for the load linear between steps (integrator.modal_recursion;
