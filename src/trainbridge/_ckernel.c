@@ -362,9 +362,10 @@ static inline vd splat(double x) {
  * (the last pack's unused lanes repeat its last speed, and are dropped); the section
  * forces, their crossings and the deck search per speed. */
 /* Built twice where the compiler can: for AVX2 (four lanes in one instruction) and for any
-   x86-64 (two), the one the processor supports chosen when the library loads; the same
-   operations in both, so the same values. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+   x86-64 (two), the one the processor supports chosen when the library loads (GCC's ifunc,
+   with glibc; elsewhere the portable one only); the same operations in both, so the same
+   values. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
 #define PACK_TARGETS __attribute__((target_clones("avx2", "default")))
 #else
 #define PACK_TARGETS
