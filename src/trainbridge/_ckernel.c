@@ -376,7 +376,7 @@ PACK_TARGETS static void sweep_pack(
     const double *restrict g_table, int64_t p0, int64_t n_p, const double *speeds,
     const int64_t *n_steps, int64_t n_tail, const double *restrict phi_out, int64_t n_l,
     int64_t n_g, const double *restrict phi_grid, const double *restrict grid_bound,
-    const double *restrict grid_peak, int64_t n_sec, const double *sos, vd *restrict rows,
+    const vd *restrict peak_v, int64_t n_sec, const double *sos, vd *restrict rows,
     double *u_max, double *a_max, double *a_deck, int64_t n_e, const float *restrict e_table,
     const double *restrict e_modal_t, double *restrict e_max, double *restrict e_min,
     const int64_t *restrict block_ptr, const int64_t *restrict block_mode, int64_t n_ev,
@@ -388,7 +388,7 @@ PACK_TARGETS static void sweep_pack(
     vd *restrict q1 = state, *restrict q2 = q1 + n, *restrict w1 = q2 + n, *restrict w2 = w1 + n;
     vd *restrict f1 = w2 + n, *restrict f2 = f1 + n, *restrict zi = f2 + n; /* (n_sec, 2, n) */
     int64_t sp[LANES], total[LANES], p_ev[LANES], k_max = 0;
-    double step_x[LANES];
+    double step_x[LANES], xs[LANES]; /* each lane's step and its front axle at step k */
     vi steps_v, total_v;
     vd u_best = splat(0.0), a_best = splat(0.0);
     for (int l = 0; l < LANES; l++) {
@@ -406,22 +406,22 @@ PACK_TARGETS static void sweep_pack(
     }
     for (int64_t e = 0; e < LANES * n_e; e++) hi[e] = lo[e] = 0.0;
     for (int64_t k = 1; k <= k_max; k++) {
-        vd frac, keep;
+        vd frac;
+        vi on_v; /* the lanes whose load is on the table */
         int64_t j[LANES];
         for (int l = 0; l < LANES; l++) {
-            const double x = k * step_x[l];
+            const double x = xs[l] = k * step_x[l];
             j[l] = (int64_t)(x + 1e-9); /* a point of the grid, to rounding, is on it */
             const double fr = x - (double)j[l];
             frac[l] = fr < 0.0 ? 0.0 : fr;
             /* past the table: no load (frac, g0 and g1 of row 0 are then unused) */
             const int on = j[l] + 1 < n_x;
-            keep[l] = on ? 1.0 : 0.0;
+            on_v[l] = on ? -1 : 0;
             if (!on) j[l] = 0;
             /* the modal load's row PREFETCH_STEPS ahead (no effect on any value) */
             const int64_t ja = (int64_t)((k + PREFETCH_STEPS) * step_x[l] + 1e-9);
             if (ja + 1 < n_x) __builtin_prefetch(g_table + ja * n, 0, 1);
         }
-        const vi on_v = (vi)(keep > splat(0.5));
         const vd one_minus = splat(1.0) - frac;
         vd u = splat(0.0);
         vd *row = rows + k * n;
@@ -453,7 +453,7 @@ PACK_TARGETS static void sweep_pack(
             /* section forces: the table's static part (the modes' quasi-static share
                already taken out) plus the modal sum of q; every effect at once */
             double *restrict h = hi + l * n_e, *restrict w = lo + l * n_e;
-            const double x = k * step_x[l];
+            const double x = xs[l];
             /* row j: the static part just right of x_j (A) and just left of x_j+1 (B), so
                that a jump on the grid (an axle crossing a section, entering or leaving) is
                not spread over the interval */
@@ -541,8 +541,6 @@ PACK_TARGETS static void sweep_pack(
             order[l * max_b + b].block = b;
         }
     }
-    vd peak_v[n_l > 0 ? n_l * n : 1];
-    for (int64_t c = 0; c < n_l * n; c++) peak_v[c] = splat(grid_peak[c]);
     const int64_t k_top = k_max - n_tail; /* the largest n_steps of the pack */
     for (int64_t k = 0; k <= k_top; k++) {
         const vd *acc = rows + k * n;
@@ -617,7 +615,8 @@ int moving_sweep(
     for (int64_t s = 0; s < n_s; s++)
         if (n_steps[s] + n_tail + 1 > max_k) max_k = n_steps[s] + n_tail + 1;
     const int64_t max_b = (max_k + DECK_BLOCK - 1) / DECK_BLOCK;
-    const size_t n_vd = 8 * (size_t)n + 6 * (size_t)n + 2 * (size_t)n_sec * n + (size_t)max_k * n;
+    const size_t n_vd = 8 * (size_t)n + (size_t)n_l * n + 6 * (size_t)n + 2 * (size_t)n_sec * n +
+                        (size_t)max_k * n;
     vd *vmem = aligned_alloc(sizeof(vd), (n_vd + 1) * sizeof(vd));
     double *mem = calloc(2 * LANES * (size_t)n_e + LANES * (size_t)max_k * n_l + (size_t)n_l +
                              (size_t)n + 1,
@@ -629,15 +628,17 @@ int moving_sweep(
         free(order);
         return 2;
     }
-    vd *cb = vmem, *state = cb + 8 * n, *rows = state + 6 * n + 2 * n_sec * n;
+    vd *cb = vmem, *peak_v = cb + 8 * n, *state = peak_v + n_l * n;
+    vd *rows = state + 6 * n + 2 * n_sec * n;
     for (int64_t i = 0; i < n; i++) /* one vector per coefficient and mode, every lane alike */
         for (int c = 0; c < 8; c++) cb[c * n + i] = splat(coef[8 * i + c]);
+    for (int64_t c = 0; c < n_l * n; c++) peak_v[c] = splat(grid_peak[c]); /* and per line */
     double *hi = mem, *lo = hi + LANES * n_e, *bounds = lo + LANES * n_e;
     double *best = bounds + LANES * max_k * n_l, *acc_l = best + n_l;
     for (int64_t p0 = 0; p0 < n_s; p0 += LANES) {
         const int64_t n_p = n_s - p0 < LANES ? n_s - p0 : LANES;
         sweep_pack(dt, n, cb, n_x, dx, g_table, p0, n_p, speeds, n_steps, n_tail, phi_out, n_l,
-                   n_g, phi_grid, grid_bound, grid_peak, n_sec, sos, rows, u_max, a_max, a_deck,
+                   n_g, phi_grid, grid_bound, peak_v, n_sec, sos, rows, u_max, a_max, a_deck,
                    n_e, e_table, e_modal_t, e_max, e_min, block_ptr, block_mode, n_ev, ev_row,
                    ev_eff, state, hi, lo, bounds, best, acc_l, order, max_b);
     }
