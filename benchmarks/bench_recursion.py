@@ -41,27 +41,32 @@ GROUPS = {
 }
 
 
+def check_sweeps(check):
+    """Every moving-load sweep a check runs: (deck, train, speeds in m/s) per mass variant,
+    track (a deck with torsion loads each in turn) and train."""
+    for variant in check.variants:
+        decks = variant_deck(check, variant)
+        for deck in decks if isinstance(decks, tuple) else (decks,):
+            for label in check.train_labels:
+                train = check.train(label)
+                yield deck, train, kmh_to_ms(check.speeds(deck.bridge, train, "moving"))
+
+
 def peaks(check, recursion: str, dt: float,
           crossings: bool = True) -> tuple[dict[str, np.ndarray], float]:  # fmt: skip
     """The envelope peaks (group -> flat array over variants, tracks, trains, effects and
     sections) and the kernel's wall time (s, one thread)."""
     out = {g: [] for g in GROUPS}
     elapsed = 0.0
-    for variant in check.variants:
-        decks = variant_deck(check, variant)
-        for deck in decks if isinstance(decks, tuple) else (decks,):
-            for label in check.train_labels:
-                train = check.train(label)
-                speeds = kmh_to_ms(check.speeds(deck.bridge, train, "moving"))
-                start = time.perf_counter()
-                result = moving_sweep(deck, train, speeds, dt, recursion=recursion,
-                                      crossings=crossings)  # fmt: skip
-                elapsed += time.perf_counter() - start
-                for group, keys in GROUPS.items():
-                    for key in keys:
-                        if key in result:
-                            values = np.abs(np.asarray(result[key]))
-                            out[group].append(values.max(axis=0).reshape(-1))
+    for deck, train, speeds in check_sweeps(check):
+        start = time.perf_counter()
+        result = moving_sweep(deck, train, speeds, dt, recursion=recursion, crossings=crossings)
+        elapsed += time.perf_counter() - start
+        for group, keys in GROUPS.items():
+            for key in keys:
+                if key in result:
+                    values = np.abs(np.asarray(result[key]))
+                    out[group].append(values.max(axis=0).reshape(-1))
     return {g: np.concatenate(v) for g, v in out.items() if v}, elapsed
 
 

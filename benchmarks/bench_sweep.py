@@ -12,12 +12,12 @@ import argparse
 import time
 from pathlib import Path
 
+from bench_recursion import check_sweeps  # benchmarks/, the script's own folder
+
 from trainbridge.envelope import moving_sweep
 from trainbridge.eurocode import rules
 from trainbridge.eurocode.checkfile import load_check
-from trainbridge.eurocode.jobs import variant_deck
 from trainbridge.eurocode.line import check_of, read_line
-from trainbridge.parameters import kmh_to_ms
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,21 +25,15 @@ ROOT = Path(__file__).resolve().parents[1]
 def sweep_seconds(check, repeat: int) -> tuple[float, int]:
     """The sum over the check's sweeps of each one's best time (s), and the passages."""
     total, passages = 0.0, 0
-    for variant in check.variants:
-        decks = variant_deck(check, variant)
-        for deck in decks if isinstance(decks, tuple) else (decks,):
-            for label in check.train_labels:
-                train = check.train(label)
-                speeds = kmh_to_ms(check.speeds(deck.bridge, train, "moving"))
-                best = float("inf")
-                for _ in range(repeat):
-                    start = time.perf_counter()
-                    moving_sweep(deck, train, speeds, check.dt,
-                                 recursion=rules.CHECK_RECURSION,
-                                 crossings=rules.CHECK_CROSSINGS)  # fmt: skip
-                    best = min(best, time.perf_counter() - start)
-                total += best
-                passages += speeds.size
+    for deck, train, speeds in check_sweeps(check):
+        best = float("inf")
+        for _ in range(repeat):
+            start = time.perf_counter()
+            moving_sweep(deck, train, speeds, check.dt, recursion=rules.CHECK_RECURSION,
+                         crossings=rules.CHECK_CROSSINGS)  # fmt: skip
+            best = min(best, time.perf_counter() - start)
+        total += best
+        passages += speeds.size
     return total, passages
 
 
