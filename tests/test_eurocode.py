@@ -60,6 +60,43 @@ def test_lm71_mid_span_deflection_against_beam_theory(span):
                                            step=0.005) == pytest.approx(1.33 * got)  # fmt: skip
 
 
+def test_interp_columns_is_numpys_interp_bitwise():
+    """Every column at once, as np.interp column by column: between grid points, on them,
+    at the last one, before and beyond the deck (left / right, per column)."""
+    rng = np.random.default_rng(7)
+    step, n = 0.01, 1201
+    values = np.cumsum(rng.normal(size=(n, 5)), axis=0)
+    grid = np.arange(n) * step
+    x = np.concatenate([rng.uniform(-3.0, 15.0, 4000), grid[::7], [grid[-1], -0.0, 12.0]])
+    right = values[-1] * 2.0
+    got = eurocode.interp_columns(x, step, values, 0.5, right)
+    for e in range(values.shape[1]):
+        want = np.interp(x, grid, values[:, e], left=0.5, right=right[e])
+        np.testing.assert_array_equal(got[:, e], want)
+
+
+def test_lm71_extreme_is_the_same_for_every_effect_alone_or_together():
+    """lm71_extreme takes the effects in blocks; each effect's value is that of the plain
+    per-effect placement (np.interp of each axle, the UDL from the cumulative positive
+    area), bitwise, on kinked and smooth influence lines of every sign."""
+    rng = np.random.default_rng(3)
+    step, n = 0.01, 1501
+    eta = np.concatenate([np.cumsum(rng.normal(size=(n, 70)), axis=0),
+                          rng.normal(size=(n, 3)), np.zeros((n, 1))], axis=1)  # fmt: skip
+    grid = np.arange(n) * step
+    got = eurocode.lm71_extreme(eta, step, 1.33)
+    firsts = np.unique(np.concatenate([grid - k * 1.6 for k in range(4)]))
+    for e in range(eta.shape[1]):
+        pos = np.where(eta[:, e] > 0, eta[:, e], 0.0)
+        cum = np.concatenate([[0.0], np.cumsum(0.5 * (pos[1:] + pos[:-1]) * step)])
+        axles = firsts[:, None] + 1.6 * np.arange(4)[None, :]
+        axle_eta = np.interp(axles, grid, eta[:, e], left=0.0, right=0.0).sum(axis=1)
+        lo = np.interp(firsts - 0.8, grid, cum, left=0.0, right=cum[-1])
+        hi = np.interp(firsts + 3 * 1.6 + 0.8, grid, cum, left=0.0, right=cum[-1])
+        total = 250e3 * axle_eta + 80e3 * (cum[-1] - (hi - lo))
+        assert got[e] == 1.33 * max(0.0, float(total.max())), e
+
+
 def test_lm71_on_a_continuous_deck_loads_only_where_it_deflects():
     """On 2 x 20 m, the UDL on span 2 lifts mid-span 1: leaving it off is what acts
     unfavourably, so the value exceeds the deflection of the fully loaded deck."""

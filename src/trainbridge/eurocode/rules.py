@@ -184,6 +184,30 @@ def reference_static_deflection(basis: ModalBasis, x: float, alpha: float, conti
     return float(values[0]), str(which[0])
 
 
+def interp_columns(x: np.ndarray, step: float, values: np.ndarray, left: float | np.ndarray,
+                   right: float | np.ndarray) -> np.ndarray:  # fmt: skip
+    """np.interp(x, s, values[:, e], left[e], right[e]) for every column e of `values`
+    (n_grid, n_cols) on the grid s_i = i step at once, (x.size, n_cols); numpy's formula in
+    its order (slope (y_j+1 - y_j) / (s_j+1 - s_j) times (x - s_j), plus y_j; y_j where x
+    is s_j), so bitwise the same values (tests/test_eurocode.py compares them)."""
+    grid = np.arange(values.shape[0]) * step
+    x = np.asarray(x, dtype=float)
+    j = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
+    slope = (values[1:] - values[:-1]) / (grid[1:] - grid[:-1])[:, None]
+    out = slope[j] * (x - grid[j])[:, None] + values[j]
+    at = grid[j] == x  # on a grid point: its value (numpy: no interpolation there)
+    out[at] = values[j[at]]
+    out[x == grid[-1]] = values[-1]
+    out[x < grid[0]] = left
+    out[x > grid[-1]] = right
+    return out
+
+
+#: Effects taken at once by lm71_extreme (bounds its work arrays: on a 100 m deck's 1 cm
+#: grid, 64 effects, ~5 MB each).
+EXTREME_BLOCK = 64
+
+
 def lm71_extreme(eta: np.ndarray, step: float, alpha: float = 1.0) -> np.ndarray:
     """Largest value of effects under LM71 x alpha (EN 1991-2 6.3.2(3)) from their
     influence lines eta (n_grid, n_effects) on the deck grid s_i = i step: the four 250 kN
@@ -208,14 +232,17 @@ def lm71_extreme(eta: np.ndarray, step: float, alpha: float = 1.0) -> np.ndarray
     # -4.8 m drifted to -1e-13 m, off the deck: the support's axle was lost, up to 0.3 %)
     firsts = np.unique(np.concatenate([grid - k * LM71_AXLE_SPACING for k in range(4)]))
     out = np.empty(eta.shape[1])
-    for e in range(eta.shape[1]):
-        axles = firsts[:, None] + LM71_AXLE_SPACING * np.arange(4)[None, :]
-        axle_eta = np.interp(axles, grid, eta[:, e], left=0.0, right=0.0).sum(axis=1)
-        lo = np.interp(firsts - LM71_UDL_GAP, grid, cum[:, e], left=0.0, right=cum[-1, e])
-        hi = np.interp(firsts + span + LM71_UDL_GAP, grid, cum[:, e], left=0.0,
-                       right=cum[-1, e])  # fmt: skip
-        total = LM71_AXLE_LOAD * axle_eta + LM71_UDL * (cum[-1, e] - (hi - lo))
-        out[e] = alpha * max(0.0, float(total.max()))
+    for e0 in range(0, eta.shape[1], EXTREME_BLOCK):
+        block = slice(e0, e0 + EXTREME_BLOCK)
+        y, c = eta[:, block], cum[:, block]
+        axle_eta = -0.0  # the four axles' ordinates summed in order, as ndarray.sum does
+        for k in range(4):
+            axle_eta = axle_eta + interp_columns(firsts + LM71_AXLE_SPACING * k, step, y,
+                                                 0.0, 0.0)  # fmt: skip
+        lo = interp_columns(firsts - LM71_UDL_GAP, step, c, 0.0, c[-1])
+        hi = interp_columns(firsts + span + LM71_UDL_GAP, step, c, 0.0, c[-1])
+        total = LM71_AXLE_LOAD * axle_eta + LM71_UDL * (c[-1] - (hi - lo))
+        out[block] = alpha * np.maximum(0.0, total.max(axis=0))
     return out
 
 
