@@ -194,3 +194,27 @@ def test_the_section_sums_skip_exact_zeros_only(monkeypatch, kernel):
     full = moving_sweep(*args, recursion="exact", crossings=True)
     for key, value in skipped.items():
         np.testing.assert_array_equal(value, full[key], err_msg=key)
+
+
+def test_the_section_extremes_end_with_the_passage_in_every_lane(monkeypatch):
+    """The compiled sweep reads the section forces of several speeds at once, each lane up
+    to its own passage's end (the free vibration `free_time` after the last axle), not in
+    the filter's tail after it nor while a longer passage of its pack goes on. With no
+    free vibration counted, the simple span's hogging moments that only its free vibration
+    makes are left out, and C agrees with the numba twin (speed by speed)."""
+    pytest.importorskip("trainbridge._ckernel")
+    deck = Deck.of(load_bridge("config/bridges/liu2009.yaml"))
+    speeds = np.array([150.0, 331.0, 212.0, 270.0, 180.5, 299.0, 244.0]) / 3.6
+    runs = {}
+    for name in ("c", "numba"):
+        monkeypatch.setenv("TRAINBRIDGE_KERNEL", name)
+        runs[name] = moving_sweep(deck, hslm_a("hslm-a6"), speeds, 1e-3, free_time=0.0,
+                                  recursion="exact", crossings=True)  # fmt: skip
+    free = moving_sweep(deck, hslm_a("hslm-a6"), speeds, 1e-3, recursion="exact",
+                        crossings=True)  # fmt: skip
+    # the premise: the free vibration sets some extremes (else this test could not fail)
+    hogging = runs["numba"]["bending_moment_min"]
+    assert np.any(free["bending_moment_min"] < hogging * (1 + 1e-3) - 1.0)
+    for key, value in runs["c"].items():
+        np.testing.assert_allclose(value, runs["numba"][key], rtol=1e-12, atol=1e-9,
+                                   err_msg=key)  # fmt: skip

@@ -381,7 +381,7 @@ PACK_TARGETS static void sweep_pack(
     const double *restrict e_modal_t, double *restrict e_max, double *restrict e_min,
     const int64_t *restrict block_ptr, const int64_t *restrict block_mode, int64_t n_ev,
     const int64_t *restrict ev_row, const int64_t *restrict ev_eff, vd *restrict state,
-    double *restrict hi, double *restrict lo, double *restrict bounds, double *restrict best,
+    vd *restrict hi, vd *restrict lo, double *restrict bounds, double *restrict best,
     double *restrict acc_l, DeckBlock *restrict order, int64_t max_b) {
     const vd *b0 = cb, *b1 = b0 + n, *b2 = b1 + n, *d0 = b2 + n, *d1 = d0 + n, *d2 = d1 + n;
     const vd *c1 = d2 + n, *c2 = c1 + n;
@@ -404,7 +404,7 @@ PACK_TARGETS static void sweep_pack(
         q1[i] = q2[i] = w1[i] = w2[i] = f1[i] = f2[i] = splat(0.0);
         rows[i] = splat(0.0);
     }
-    for (int64_t e = 0; e < LANES * n_e; e++) hi[e] = lo[e] = 0.0;
+    for (int64_t e = 0; e < n_e; e++) hi[e] = lo[e] = splat(0.0);
     for (int64_t k = 1; k <= k_max; k++) {
         vd frac;
         vi on_v; /* the lanes whose load is on the table */
@@ -448,11 +448,14 @@ PACK_TARGETS static void sweep_pack(
         const vi counted = (vi)(splat_i(k) <= steps_v);
         u_best = pick(counted & (vi)(u > u_best), u, u_best);
         if (!n_e) continue;
-        for (int l = 0; l < n_p; l++) { /* a repeated speed's lanes: no sections */
-            if (k > n_steps[sp[l]]) continue;
-            /* section forces: the table's static part (the modes' quasi-static share
-               already taken out) plus the modal sum of q; every effect at once */
-            double *restrict h = hi + l * n_e, *restrict w = lo + l * n_e;
+        /* section forces, every lane at once: the table's static part (the modes'
+           quasi-static share already taken out) plus the modal sum of q, each lane the
+           scalar operations of its speed in their order; a lane past its passage, or a
+           repeated speed's, keeps its extremes */
+        vd fe_v, one_minus_fe;
+        vi live_e, on_ev;
+        const float *t0[LANES], *t1[LANES];
+        for (int l = 0; l < LANES; l++) {
             const double x = xs[l];
             /* row j: the static part just right of x_j (A) and just left of x_j+1 (B), so
                that a jump on the grid (an axle crossing a section, entering or leaving) is
@@ -462,33 +465,49 @@ PACK_TARGETS static void sweep_pack(
             /* the row PREFETCH_STEPS steps ahead, from memory into the cache while this step
                computes (the table is larger than the cache; no effect on any value) */
             const int64_t ahead = (int64_t)(2.0 * (k + PREFETCH_STEPS) * step_x[l] + 1e-9);
-            if (ahead + 1 < 2 * n_x) {
+            if (l < n_p && ahead + 1 < 2 * n_x) {
                 const char *row_ahead = (const char *)(e_table + ahead * 2 * n_e);
                 for (int64_t byte = 0; byte < 2 * n_e * (int64_t)sizeof(float); byte += 64)
                     __builtin_prefetch(row_ahead + byte, 0, 1);
             }
             const double fe = xe - (double)je > 0.0 ? xe - (double)je : 0.0;
             const int on_e = je + 1 < 2 * n_x;
-            const float *t0 = on_e ? e_table + je * 2 * n_e : e_table, *t1 = t0 + n_e;
-            for (int64_t e0 = 0; e0 < n_e; e0 += 4) {
-                double v[4];
-                for (int b = 0; b < 4; b++)
-                    v[b] = on_e ? (1.0 - fe) * t0[e0 + b] + fe * t1[e0 + b] : 0.0;
-                /* the modes of this block's effects: an exact zero adds nothing */
-                for (int64_t m = block_ptr[e0 / 4]; m < block_ptr[e0 / 4 + 1]; m++) {
-                    const int64_t i = block_mode[m];
-                    const double *r = e_modal_t + i * n_e + e0;
-                    const double qi = q1[i][l];
-                    for (int b = 0; b < 4; b++) v[b] += r[b] * qi;
+            t0[l] = on_e ? e_table + je * 2 * n_e : e_table;
+            t1[l] = t0[l] + n_e;
+            fe_v[l] = fe;
+            one_minus_fe[l] = 1.0 - fe;
+            on_ev[l] = on_e ? -1 : 0;
+            live_e[l] = l < n_p && k <= n_steps[sp[l]] ? -1 : 0;
+        }
+        for (int64_t e0 = 0; e0 < n_e; e0 += 4) {
+            vd v[4];
+            for (int b = 0; b < 4; b++) {
+                vd a0, a1;
+                for (int l = 0; l < LANES; l++) {
+                    a0[l] = (double)t0[l][e0 + b];
+                    a1[l] = (double)t1[l][e0 + b];
                 }
-                for (int b = 0; b < 4; b++) { /* not fmax: a libm call without -ffast-math */
-                    h[e0 + b] = v[b] > h[e0 + b] ? v[b] : h[e0 + b];
-                    w[e0 + b] = v[b] < w[e0 + b] ? v[b] : w[e0 + b];
-                }
+                v[b] = pick(on_ev, one_minus_fe * a0 + fe_v * a1, splat(0.0));
             }
+            /* the modes of this block's effects: an exact zero adds nothing */
+            for (int64_t m = block_ptr[e0 / 4]; m < block_ptr[e0 / 4 + 1]; m++) {
+                const int64_t i = block_mode[m];
+                const double *r = e_modal_t + i * n_e + e0;
+                const vd qi = q1[i];
+                for (int b = 0; b < 4; b++) v[b] += splat(r[b]) * qi;
+            }
+            for (int b = 0; b < 4; b++) { /* not fmax: a libm call without -ffast-math */
+                vd *h = hi + e0 + b, *w = lo + e0 + b;
+                *h = pick(live_e & (vi)(v[b] > *h), v[b], *h);
+                *w = pick(live_e & (vi)(v[b] < *w), v[b], *w);
+            }
+        }
+        for (int l = 0; l < n_p; l++) { /* a repeated speed's lanes: no crossings */
+            if (k > n_steps[sp[l]]) continue;
             /* the crossings in this step (rows of e_table, sorted): where an axle crosses a
                break of an effect (a jump, a kink), both sides, with the modes' share
                interpolated linearly in time to the crossing */
+            const double xe = 2.0 * xs[l];
             const double xe_prev = 2.0 * (double)(k - 1) * step_x[l];
             while (p_ev[l] < n_ev && (double)ev_row[p_ev[l]] <= xe + 1e-9) {
                 const int64_t r = ev_row[p_ev[l]], e = ev_eff[p_ev[l]];
@@ -502,8 +521,8 @@ PACK_TARGETS static void sweep_pack(
                 const double left = (r >= 1 ? e_table[(r - 1) * 2 * n_e + n_e + e] : 0.0) + m;
                 const double top = right > left ? right : left;
                 const double bottom = right < left ? right : left;
-                h[e] = top > h[e] ? top : h[e];
-                w[e] = bottom < w[e] ? bottom : w[e];
+                hi[e][l] = top > hi[e][l] ? top : hi[e][l];
+                lo[e][l] = bottom < lo[e][l] ? bottom : lo[e][l];
             }
         }
     }
@@ -567,8 +586,8 @@ PACK_TARGETS static void sweep_pack(
     for (int l = 0; l < n_p; l++) {
         const int64_t s = sp[l];
         for (int64_t e = 0; e < n_e; e++) {
-            e_max[s * n_e + e] = hi[l * n_e + e];
-            e_min[s * n_e + e] = lo[l * n_e + e];
+            e_max[s * n_e + e] = hi[e][l];
+            e_min[s * n_e + e] = lo[e][l];
         }
         /* the deck maximum on each line, best first (see above) */
         DeckBlock *ord = order + l * max_b;
@@ -616,10 +635,9 @@ int moving_sweep(
         if (n_steps[s] + n_tail + 1 > max_k) max_k = n_steps[s] + n_tail + 1;
     const int64_t max_b = (max_k + DECK_BLOCK - 1) / DECK_BLOCK;
     const size_t n_vd = 8 * (size_t)n + (size_t)n_l * n + 6 * (size_t)n + 2 * (size_t)n_sec * n +
-                        (size_t)max_k * n;
+                        (size_t)max_k * n + 2 * (size_t)n_e;
     vd *vmem = aligned_alloc(sizeof(vd), (n_vd + 1) * sizeof(vd));
-    double *mem = calloc(2 * LANES * (size_t)n_e + LANES * (size_t)max_k * n_l + (size_t)n_l +
-                             (size_t)n + 1,
+    double *mem = calloc(LANES * (size_t)max_k * n_l + (size_t)n_l + (size_t)n + 1,
                          sizeof(double));
     DeckBlock *order = malloc(LANES * (size_t)max_b * sizeof(DeckBlock));
     if (!vmem || !mem || !order) {
@@ -629,11 +647,11 @@ int moving_sweep(
         return 2;
     }
     vd *cb = vmem, *peak_v = cb + 8 * n, *state = peak_v + n_l * n;
-    vd *rows = state + 6 * n + 2 * n_sec * n;
+    vd *rows = state + 6 * n + 2 * n_sec * n, *hi = rows + max_k * n, *lo = hi + n_e;
     for (int64_t i = 0; i < n; i++) /* one vector per coefficient and mode, every lane alike */
         for (int c = 0; c < 8; c++) cb[c * n + i] = splat(coef[8 * i + c]);
     for (int64_t c = 0; c < n_l * n; c++) peak_v[c] = splat(grid_peak[c]); /* and per line */
-    double *hi = mem, *lo = hi + LANES * n_e, *bounds = lo + LANES * n_e;
+    double *bounds = mem;
     double *best = bounds + LANES * max_k * n_l, *acc_l = best + n_l;
     for (int64_t p0 = 0; p0 < n_s; p0 += LANES) {
         const int64_t n_p = n_s - p0 < LANES ? n_s - p0 : LANES;
@@ -659,7 +677,7 @@ int moving_sweep(
  * the roundings) of sections.shift_add's scatter. out (n_rows, n_c) = T of corr, in single
  * precision; hi and lo (n_c) = the largest and smallest T of raw over the rows.
  */
-int static_table(int64_t n_grid, int64_t n_c, const double *restrict raw,
+PACK_TARGETS int static_table(int64_t n_grid, int64_t n_c, const double *restrict raw,
                  const double *restrict corr, int64_t n_w, const int64_t *jw, const double *w0,
                  const double *w1, int64_t n_rows, float *restrict out, double *restrict hi,
                  double *restrict lo) {
