@@ -677,24 +677,28 @@ def reaction_rows(check: Check, envelopes) -> list[dict[str, Any]]:
     g_inf, g_q = annex.equ_gamma_g_inf, annex.equ_gamma_q
     fav, unfav = own_weight(check, envelopes, True), own_weight(check, envelopes, False)
     extra, others = _other_tracks(check), _other_tracks_text(check, phi)
+    # each envelope's moving-load reactions as (support, speed) arrays, read once
+    moving = [(variant, train, ds.attrs["phi_pp"], ds.speed_kmh.values,
+               *(ds[name].sel(model="moving", train=train).transpose("support", "speed_kmh")
+                 .values for name in ("support_reaction_min", "support_reaction_max")),
+               ds.support_reaction_max_static.sel(train=train).values)
+              for (variant, train), ds in envelopes.items()]  # fmt: skip
     rows = []
     for j, x in enumerate(first.support_x.values):
         low = high = None
-        for (variant, train), ds in envelopes.items():
-            r_min = ds.support_reaction_min.sel(model="moving", train=train).isel(support=j)
-            r_max = ds.support_reaction_max.sel(model="moving", train=train).isel(support=j)
+        for variant, train, pp_, speeds, r_mins, r_maxs, statics in moving:
+            r_min, r_max = r_mins[j], r_maxs[j]
             if not np.isfinite(r_min).any():
                 continue
-            pp_ = ds.attrs["phi_pp"]
-            i = int(np.argmin(r_min.fillna(np.inf).values))
+            i = int(np.argmin(np.where(np.isnan(r_min), np.inf, r_min)))
             value = (1.0 + share * pp_) * min(0.0, float(r_min[i]))
             if low is None or value < low[0]:
-                low = (value, variant, train, float(r_min.speed_kmh[i]))
-            static = float(ds.support_reaction_max_static.sel(train=train)[j])
-            k = int(np.argmax(r_max.fillna(-np.inf).values))
+                low = (value, variant, train, float(speeds[i]))
+            static = float(statics[j])
+            k = int(np.argmax(np.where(np.isnan(r_max), -np.inf, r_max)))
             value = float(r_max[k]) + share * pp_ * max(0.0, static)
             if high is None or value > high[0]:
-                high = (value, variant, train, float(r_max.speed_kmh[k]))
+                high = (value, variant, train, float(speeds[k]))
         if low is None:
             continue
         where = f"support {j + 1} (x = {x:g} m)"
