@@ -297,9 +297,9 @@ int newmark_kernel(
  * points that cannot beat the maximum are skipped, so the result is the maximum over every
  * step and point, bitwise (the same |a| values; a maximum does not depend on the order).
  * The speeds run LANES at a time (sweep_pack): their recursions, low-pass, output-point
- * maxima and deck bounds in the lanes of a vector, each lane the operations of one speed in
- * the order of the numba twin's scalar loop (so the same values, bitwise: tested); the
- * section forces and the deck search speed by speed.
+ * maxima, deck bounds and section forces in the lanes of a vector, each lane the operations
+ * of one speed in the order of the numba twin's scalar loop (so the same values, bitwise:
+ * tested); the crossings and the deck search speed by speed.
  * Section forces (n_e effects): at every step up to n_steps, e_table (2 n_x, 2 n_e, float, on the grid of step dx / 2, which holds every
  * HSLM-A axle: the train's static effects less the modes' quasi-static share
  * sum_i r_ei G_i / w_i^2, just right of x_j and just left of x_j+1, interpolated
@@ -358,9 +358,9 @@ static inline vd splat(double x) {
 #define vabs(a) ((vd)((vi)(a) & splat_i(INT64_MAX)))
 
 /* One pack of up to LANES speeds (speeds[p0 .. p0 + n_p)) through moving_sweep's passage:
- * see moving_sweep. The speeds' recursions, low-pass and bounds run in the lanes of vd
- * (the last pack's unused lanes repeat its last speed, and are dropped); the section
- * forces, their crossings and the deck search per speed. */
+ * see moving_sweep. The speeds' recursions, low-pass, bounds and section forces run in the
+ * lanes of vd (the last pack's unused lanes repeat its last speed, and are dropped; a lane
+ * past its passage keeps its extremes); the crossings and the deck search per speed. */
 /* Built twice where the compiler can: for AVX2 (four lanes in one instruction) and for any
    x86-64 (two), the one the processor supports chosen when the library loads (GCC's ifunc,
    with glibc; elsewhere the portable one only); the same operations in both, so the same
