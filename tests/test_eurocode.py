@@ -60,7 +60,7 @@ def test_lm71_mid_span_deflection_against_beam_theory(span):
                                            step=0.005) == pytest.approx(1.33 * got)  # fmt: skip
 
 
-def test_interp_columns_is_numpys_interp_bitwise():
+def test_column_interpolator_is_numpys_interp_bitwise():
     """Every column at once, as np.interp column by column: between grid points, on them,
     at the last one, before and beyond the deck (left / right, per column)."""
     rng = np.random.default_rng(7)
@@ -69,7 +69,7 @@ def test_interp_columns_is_numpys_interp_bitwise():
     grid = np.arange(n) * step
     x = np.concatenate([rng.uniform(-3.0, 15.0, 4000), grid[::7], [grid[-1], -0.0, 12.0]])
     right = values[-1] * 2.0
-    got = eurocode.interp_columns(x, step, values, 0.5, right)
+    got = eurocode.column_interpolator(step, values)(x, 0.5, right)
     for e in range(values.shape[1]):
         want = np.interp(x, grid, values[:, e], left=0.5, right=right[e])
         np.testing.assert_array_equal(got[:, e], want)

@@ -184,23 +184,27 @@ def reference_static_deflection(basis: ModalBasis, x: float, alpha: float, conti
     return float(values[0]), str(which[0])
 
 
-def interp_columns(x: np.ndarray, step: float, values: np.ndarray, left: float | np.ndarray,
-                   right: float | np.ndarray) -> np.ndarray:  # fmt: skip
-    """np.interp(x, s, values[:, e], left[e], right[e]) for every column e of `values`
-    (n_grid, n_cols) on the grid s_i = i step at once, (x.size, n_cols); numpy's formula in
-    its order (slope (y_j+1 - y_j) / (s_j+1 - s_j) times (x - s_j), plus y_j; y_j where x
-    is s_j), so bitwise the same values (tests/test_eurocode.py compares them)."""
+def column_interpolator(step: float, values: np.ndarray):
+    """np.interp on every column of `values` (n_grid, n_cols) at once, on the grid s_i =
+    i step: returns at(x, left, right) -> (x.size, n_cols), column e being np.interp(x, s,
+    values[:, e], left[e], right[e]). numpy's formula in its order (slope (y_j+1 - y_j) /
+    (s_j+1 - s_j) times (x - s_j), plus y_j; y_j where x is s_j), so bitwise the same
+    values (tests/test_eurocode.py compares them); the slopes are found once for every x."""
     grid = np.arange(values.shape[0]) * step
-    x = np.asarray(x, dtype=float)
-    j = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
     slope = (values[1:] - values[:-1]) / (grid[1:] - grid[:-1])[:, None]
-    out = slope[j] * (x - grid[j])[:, None] + values[j]
-    at = grid[j] == x  # on a grid point: its value (numpy: no interpolation there)
-    out[at] = values[j[at]]
-    out[x == grid[-1]] = values[-1]
-    out[x < grid[0]] = left
-    out[x > grid[-1]] = right
-    return out
+
+    def at(x: np.ndarray, left: float | np.ndarray, right: float | np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        j = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
+        out = slope[j] * (x - grid[j])[:, None] + values[j]
+        on = grid[j] == x  # on a grid point: its value (numpy: no interpolation there)
+        out[on] = values[j[on]]
+        out[x == grid[-1]] = values[-1]
+        out[x < grid[0]] = left
+        out[x > grid[-1]] = right
+        return out
+
+    return at
 
 
 #: Effects taken at once by lm71_extreme (bounds its work arrays: on a 100 m deck's 1 cm
@@ -234,14 +238,14 @@ def lm71_extreme(eta: np.ndarray, step: float, alpha: float = 1.0) -> np.ndarray
     out = np.empty(eta.shape[1])
     for e0 in range(0, eta.shape[1], EXTREME_BLOCK):
         block = slice(e0, e0 + EXTREME_BLOCK)
-        y, c = eta[:, block], cum[:, block]
+        ordinate, area = column_interpolator(step, eta[:, block]), cum[:, block]
+        under = column_interpolator(step, area)
         axle_eta = -0.0  # the four axles' ordinates summed in order, as ndarray.sum does
         for k in range(4):
-            axle_eta = axle_eta + interp_columns(firsts + LM71_AXLE_SPACING * k, step, y,
-                                                 0.0, 0.0)  # fmt: skip
-        lo = interp_columns(firsts - LM71_UDL_GAP, step, c, 0.0, c[-1])
-        hi = interp_columns(firsts + span + LM71_UDL_GAP, step, c, 0.0, c[-1])
-        total = LM71_AXLE_LOAD * axle_eta + LM71_UDL * (c[-1] - (hi - lo))
+            axle_eta = axle_eta + ordinate(firsts + LM71_AXLE_SPACING * k, 0.0, 0.0)
+        lo = under(firsts - LM71_UDL_GAP, 0.0, area[-1])
+        hi = under(firsts + span + LM71_UDL_GAP, 0.0, area[-1])
+        total = LM71_AXLE_LOAD * axle_eta + LM71_UDL * (area[-1] - (hi - lo))
         out[block] = alpha * np.maximum(0.0, total.max(axis=0))
     return out
 
