@@ -452,15 +452,15 @@ PACK_TARGETS static void sweep_pack(
            quasi-static share already taken out) plus the modal sum of q, each lane the
            scalar operations of its speed in their order; a lane past its passage, or a
            repeated speed's, keeps its extremes */
-        vd fe_v, one_minus_fe;
+        vd fe_v;
         vi live_e, on_ev;
         const float *t0[LANES], *t1[LANES];
+        double xes[LANES]; /* each lane's front axle in e_table's rows (its step is dx / 2) */
         for (int l = 0; l < LANES; l++) {
-            const double x = xs[l];
             /* row j: the static part just right of x_j (A) and just left of x_j+1 (B), so
                that a jump on the grid (an axle crossing a section, entering or leaving) is
                not spread over the interval */
-            const double xe = 2.0 * x; /* e_table's step is dx / 2 */
+            const double xe = xes[l] = 2.0 * xs[l];
             const int64_t je = (int64_t)(xe + 1e-9);
             /* the row PREFETCH_STEPS steps ahead, from memory into the cache while this step
                computes (the table is larger than the cache; no effect on any value) */
@@ -475,10 +475,10 @@ PACK_TARGETS static void sweep_pack(
             t0[l] = on_e ? e_table + je * 2 * n_e : e_table;
             t1[l] = t0[l] + n_e;
             fe_v[l] = fe;
-            one_minus_fe[l] = 1.0 - fe;
             on_ev[l] = on_e ? -1 : 0;
             live_e[l] = l < n_p && k <= n_steps[sp[l]] ? -1 : 0;
         }
+        const vd one_minus_fe = splat(1.0) - fe_v;
         for (int64_t e0 = 0; e0 < n_e; e0 += 4) {
             vd v[4];
             for (int b = 0; b < 4; b++) {
@@ -507,7 +507,7 @@ PACK_TARGETS static void sweep_pack(
             /* the crossings in this step (rows of e_table, sorted): where an axle crosses a
                break of an effect (a jump, a kink), both sides, with the modes' share
                interpolated linearly in time to the crossing */
-            const double xe = 2.0 * xs[l];
+            const double xe = xes[l];
             const double xe_prev = 2.0 * (double)(k - 1) * step_x[l];
             while (p_ev[l] < n_ev && (double)ev_row[p_ev[l]] <= xe + 1e-9) {
                 const int64_t r = ev_row[p_ev[l]], e = ev_eff[p_ev[l]];
