@@ -3,6 +3,8 @@ crossings (issue 37): a closed-form oscillator response, convergence against a f
 Newmark sweep, a shear's jump caught between steps, the two kernels alike, the check's
 choice recorded, bad input refused."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -218,3 +220,51 @@ def test_the_section_extremes_end_with_the_passage_in_every_lane(monkeypatch):
     for key, value in runs["c"].items():
         np.testing.assert_allclose(value, runs["numba"][key], rtol=1e-12, atol=1e-9,
                                    err_msg=key)  # fmt: skip
+
+
+def test_the_summary_states_the_sampling_shortfall_seen_at_its_steps_a_period():
+    from trainbridge.eurocode import rules
+    from trainbridge.eurocode.checkfile import load_check
+
+    rows = rules.SAMPLING_SHORTFALL
+    # more samples a period: a row over fewer decks, so never a larger shortfall
+    assert [r[0] for r in rows] == sorted(r[0] for r in rows)
+    assert all(a[1] >= b[1] and a[2] >= b[2] for a, b in itertools.pairwise(rows))
+    assert rules.sampling_shortfall(10.3) == rows[0]
+    assert rules.sampling_shortfall(12.0) == rows[1]  # on a row's edge: that row
+    assert rules.sampling_shortfall(66.7) == rows[-1]
+    check = load_check("config/checks/short_15m.yaml")
+    samples = 1.0 / (check.f_max * check.dt)
+    note = rules.integration_note(None, check.dt, check.f_max)
+    n, acc, forces = rules.sampling_shortfall(samples)
+    assert f"({samples:.3g} steps a period of f_max = {check.f_max:.4g} Hz)" in note
+    assert f"at {n} or more steps a period" in note
+    assert f"up to {acc:.2f} %" in note and f"up to {forces:.2f} %" in note
+
+
+def test_a_deck_sampled_ten_times_a_period_reads_its_peaks_low_within_the_stated_shortfall():
+    """The example line's B0075 (12.5 m, f1 10.5 Hz, f_max 96.8 Hz at 1 ms: 10.3 steps a
+    period): HSLM-A6 on the lower mass at 257-258 km/h reads 3.48 / 3.47 m/s2 at the step,
+    under the 3.5 m/s2 limit, where a quarter of the step reads 3.50: below, but within
+    the shortfall the summary states for 10 steps a period (and more than the 0.5 % bar,
+    so the statement is needed)."""
+    from trainbridge.eurocode import rules
+    from trainbridge.eurocode.jobs import variant_deck
+    from trainbridge.eurocode.line.bridges import check_of
+    from trainbridge.eurocode.line.linefile import read_line
+
+    line = read_line("config/lines/example.yaml", quiet=True)
+    check = check_of(line, line.row("B0075"))
+    deck = variant_deck(check, "lower")
+    speeds = np.array([257.0, 258.0]) / 3.6
+    train = check.train("hslm-a6")
+    at_step = moving_sweep(deck, train, speeds, check.dt, recursion="exact", crossings=True)
+    finer = moving_sweep(deck, train, speeds, check.dt / 4, recursion="exact", crossings=True)
+    _, acc, forces = rules.sampling_shortfall(1.0 / (check.f_max * check.dt))
+    a, a_ref = at_step["a_deck_max"].ravel(), finer["a_deck_max"].ravel()
+    shortfall = 100 * (a_ref - a) / a_ref
+    assert np.all(a < 3.5) and np.all(a_ref > 3.5)  # a verdict the step gets wrong
+    assert np.all(shortfall > 0.5) and np.all(shortfall <= acc)
+    for key in ("shear_force_max", "bending_moment_max"):
+        v, ref = np.abs(at_step[key]), np.abs(finer[key])
+        assert np.all(100 * (ref - v) / np.maximum(ref, 1e-9 * ref.max()) <= forces), key

@@ -101,12 +101,17 @@ class Check:
     track_twist: float = 0.0
 
     @cached_property
+    def f_max(self) -> float:
+        """The highest frequency (Hz) of the deck acceleration's range, of the lightest
+        mass variant (EN 1990 A2.4.4.2.1(4)P: max(30 Hz, 1.5 f1, f3))."""
+        return max(self.bridge(v).cutoff_frequency for v in self.variants)
+
+    @cached_property
     def dt(self) -> float:
         """The time step (s) of every passage of the check: 1 ms, finer where the highest
         frequency of the range (f_max of the lightest mass variant) needs it
         (rules.check_time_step)."""
-        f_max = max(self.bridge(v).cutoff_frequency for v in self.variants)
-        return eurocode.check_time_step(f_max)
+        return eurocode.check_time_step(self.f_max)
 
     @cached_property
     def lm71_sections(self) -> dict:

@@ -191,7 +191,7 @@ def check_inputs(check: Check) -> list[tuple[str, str]]:
         ("classification factor alpha", f"{check.classification_factor:g}"),
         ("comfort level", check.comfort_level.replace("_", " ")),
         ("nationally determined values", check.national_annex.describe()),
-        ("time integration", eurocode.integration_note(check.vehicle_model, check.dt)),
+        ("time integration", eurocode.integration_note(check.vehicle_model, check.dt, check.f_max)),
     ]  # fmt: skip
     if bridge.has_torsion:
         modes = bridge.deck_modes()

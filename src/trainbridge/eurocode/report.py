@@ -104,7 +104,7 @@ def summary_markdown(check: Check, rows: list[dict[str, Any]], bridge: BridgeBas
             if check.load_distribution
             else "axle loads as point forces (no distribution by rails, sleepers and ballast)"
         )
-        + f"; {eurocode.integration_note(check.vehicle_model, check.dt)}",
+        + f"; {eurocode.integration_note(check.vehicle_model, check.dt, check.f_max)}",
         "- track: "
         + (
             f"rail irregularity {check.irregularity.spec} under the vehicle models' "

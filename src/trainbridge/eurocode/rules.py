@@ -527,11 +527,46 @@ CHECK_RECURSION = "exact"
 CHECK_CROSSINGS = True
 
 
-def integration_note(vehicle_model: str | None, dt: float) -> str:
-    """How a check's passages are integrated, in words (its summary and report)."""
-    note = (f"time step {1e3 * dt:.4g} ms; moving loads: each mode's exact response to the "
-            "load taken linear between steps, the section forces read at every step and "
-            "where an axle crosses a section (or a twist point)")  # fmt: skip
+#: How far the moving loads' envelope peaks, read at the steps (and the section forces also
+#: at the crossings), lie below the same passages at a quarter of the step, by the step's
+#: samples per period of f_max: (at least this many samples, the deck acceleration's and the
+#: section forces' and reactions' largest shortfall in %) over every deck of the example
+#: line with at least that many (benchmarks/bench_line_accuracy.py, 2026-12-25: 200 decks,
+#: 143 simple spans of 7.5-35 m and 57 continuous decks of 2-3 spans, f1 3.6-20 Hz,
+#: 6.6-20 t/m, HSLM-A1-A10 and the ETR500Y, 10.1-33.3 samples a period). Not a bound
+#: proven: the largest seen. Measured to 33 samples; more are read as 30.
+SAMPLING_SHORTFALL = ((10, 1.96, 2.28), (12, 1.42, 1.29), (15, 0.81, 1.09), (20, 0.53, 0.71),
+                      (25, 0.45, 0.57), (30, 0.37, 0.56))  # fmt: skip
+
+
+def sampling_shortfall(samples: float) -> tuple[float, float, float]:
+    """(the SAMPLING_SHORTFALL row's samples, deck acceleration %, section forces %) for a
+    step with `samples` steps a period of f_max: the row of the most samples not above it
+    (its decks include every deck with more); below the first row, the first row."""
+    found = SAMPLING_SHORTFALL[0]
+    for row in SAMPLING_SHORTFALL:
+        if samples >= row[0] - 1e-9:
+            found = row
+    return found
+
+
+def integration_note(vehicle_model: str | None, dt: float, f_max: float | None = None) -> str:
+    """How a check's passages are integrated, in words (its summary and report); with f_max
+    (Hz), how often the step samples it and how far the moving loads' peaks read at the
+    steps were seen below a four times finer step at that sampling (SAMPLING_SHORTFALL)."""
+    note = f"time step {1e3 * dt:.4g} ms"
+    if f_max is not None:
+        note += f" ({1.0 / (f_max * dt):.3g} steps a period of f_max = {f_max:.4g} Hz)"
+    note += ("; moving loads: each mode's exact response to the load taken linear between "
+             "steps, the section forces read at every step and where an axle crosses a "
+             "section (or a twist point)")  # fmt: skip
+    if f_max is not None:
+        n, acc, forces = sampling_shortfall(1.0 / (f_max * dt))
+        note += (f"; the peaks are read at those instants, not between them: at {n} or more "
+                 f"steps a period the example line's 200 decks read the deck acceleration up "
+                 f"to {acc:.2f} % and the section forces and reactions up to {forces:.2f} % "
+                 "below a step four times finer (the unsafe side; docs/performance.md)"
+                 )  # fmt: skip
     if vehicle_model:
         note += f"; vehicle model {vehicle_model}: Newmark's average acceleration"
     return note
