@@ -268,3 +268,44 @@ def test_a_deck_sampled_ten_times_a_period_reads_its_peaks_low_within_the_stated
     for key in ("shear_force_max", "bending_moment_max"):
         v, ref = np.abs(at_step[key]), np.abs(finer[key])
         assert np.all(100 * (ref - v) / np.maximum(ref, 1e-9 * ref.max()) <= forces), key
+
+
+def test_a_pass_near_the_limit_is_decided_at_a_quarter_of_the_step():
+    """B0075 again: the speeds whose deck acceleration lies within the refinement window
+    below the limit are run again at a quarter of the step (every speed-wise value that
+    passage's, the others untouched, passage_dt says which), so 257 and 258 km/h, under the
+    limit at the step, fail as they do at the finer step; the check's job does it."""
+    from trainbridge.envelope import REFINE_STEPS, refine_near_limit
+    from trainbridge.eurocode import rules
+    from trainbridge.eurocode.jobs import envelope_job, variant_deck
+    from trainbridge.eurocode.line.bridges import check_of
+    from trainbridge.eurocode.line.linefile import read_line
+
+    line = read_line("config/lines/example.yaml", quiet=True)
+    check = check_of(line, line.row("B0075"))
+    deck, train, dt = variant_deck(check, "lower"), check.train("hslm-a6"), check.dt
+    kmh = np.arange(200.0, 262.0)
+    speeds = kmh / 3.6
+    coarse = moving_sweep(deck, train, speeds, dt, recursion="exact", crossings=True)
+    window = rules.refinement_window(check.f_max, dt)
+    assert window == pytest.approx(2 * (1 - np.cos(np.pi * check.f_max * dt)))
+    refined = refine_near_limit(deck, train, speeds, coarse, dt, 3.5, window)
+    a = coarse["a_deck_max"]
+    near = (a >= (1 - window) * 3.5) & (a < 3.5)
+    assert near.any() and (~near).any()
+    fine = moving_sweep(deck, train, speeds[near], dt / REFINE_STEPS, recursion="exact",
+                        crossings=True)  # fmt: skip
+    for key, values in coarse.items():
+        if key.endswith("_static"):
+            np.testing.assert_array_equal(refined[key], values, err_msg=key)
+            continue
+        np.testing.assert_array_equal(refined[key][near], fine[key], err_msg=key)
+        np.testing.assert_array_equal(refined[key][~near], values[~near], err_msg=key)
+    np.testing.assert_array_equal(refined["passage_dt"], np.where(near, dt / REFINE_STEPS, dt))
+    pair = np.isin(kmh, [257.0, 258.0])
+    assert np.all(a[pair] < 3.5) and np.all(refined["a_deck_max"][pair] > 3.5)
+    record = envelope_job(check, "lower", "hslm-a6")
+    on_grid = np.isin(record.coords["speed_kmh"][1], [257.0, 258.0])
+    assert np.all(record.data["passage_dt"][1][0, 0, on_grid] == dt / REFINE_STEPS)
+    assert np.all(record.data["a_deck_max"][1][0, 0, on_grid] > 3.5)
+    assert np.nanmax(record.data["passage_dt"][1]) == dt  # the rest at the check's step

@@ -538,6 +538,35 @@ def speed_envelope(
     return to_dataset(envelope_record(bridge, trains, speeds_kmh, models, **options))
 
 
+#: A passage near the deck acceleration's limit runs again at dt / REFINE_STEPS
+#: (refine_near_limit).
+REFINE_STEPS = 4
+
+
+def refine_near_limit(deck: Deck, train: Train | AxleTrain, speeds: np.ndarray,
+                      result: dict[str, np.ndarray], dt: float, limit: float, window: float,
+                      free_time: float = DEFAULT_FREE_TIME, recursion: str = "exact",
+                      crossings: bool = True) -> dict[str, np.ndarray]:  # fmt: skip
+    """moving_sweep's `result` over `speeds` (m/s) with every passage whose deck
+    acceleration lies in [(1 - window) limit, limit) run again at dt / REFINE_STEPS: its
+    values at every speed-wise variable replaced (the train's static extremes, the same at
+    any step, kept), and `passage_dt` (s) the step of each speed's passage. The peaks read
+    at the steps lie below the passage's (a sampled peak); a pass that close to the limit
+    is decided at the finer step (rules.refinement_window says how close)."""
+    a = np.asarray(result["a_deck_max"])
+    near = np.flatnonzero((a >= (1.0 - window) * limit) & (a < limit))
+    step = np.full(a.shape, dt)
+    if near.size:
+        fine = moving_sweep(deck, train, np.asarray(speeds)[near], dt / REFINE_STEPS,
+                            free_time, recursion, crossings)  # fmt: skip
+        result = {k: np.array(v, copy=True) for k, v in result.items()}
+        for key, values in fine.items():
+            if not key.endswith("_static"):
+                result[key][near] = values
+        step[near] = dt / REFINE_STEPS
+    return {**result, "passage_dt": step}
+
+
 def envelope_record(
     bridge: BridgeBase | str | Path | None = None,
     trains: str | Sequence[str | Path | Train | AxleTrain] = "hslm",
@@ -559,6 +588,7 @@ def envelope_record(
     deck: Deck | tuple[Deck, ...] | None = None,
     recursion: str = "newmark",
     crossings: bool = False,
+    refine: tuple[float, float] | None = None,
 ) -> Record:
     """speed_envelope() as a plain Record (no xarray: what a workflow job writes).
 
@@ -582,7 +612,9 @@ def envelope_record(
     'newmark' (the coupled kernel's sequence: what the paper's studies use) or 'exact'
     (exact for the load linear between steps: what a check uses; moving_sweep);
     crossings: the fast path's section forces also read where an axle crosses a break of
-    their influence lines (a check's; moving_sweep).
+    their influence lines (a check's; moving_sweep); refine: (limit in m s-2, window share):
+    the fast path's passages whose deck acceleration lies within the window below the limit
+    run again at dt / REFINE_STEPS (refine_near_limit; a check's), `passage_dt` says which.
     """
     models = _models(models)
     if isinstance(irregularity, str):
@@ -606,7 +638,8 @@ def envelope_record(
         options = dict(dt=dt, free_time=free_time, method=method, threads=threads,
                        progress=progress, vehicle_damping=vehicle_damping, sections=sections,
                        load_distribution=load_distribution, irregularity=irregularity,
-                       run_in=run_in, recursion=recursion, crossings=crossings)  # fmt: skip
+                       run_in=run_in, recursion=recursion, crossings=crossings,
+                       refine=refine)  # fmt: skip
         return merge_tracks([envelope_record(base, trains, speeds_kmh, models, deck=d,
                                              **options) for d in deck])  # fmt: skip
     if deck is None:
@@ -645,6 +678,9 @@ def envelope_record(
                 statics[key] = np.full((len(train_list), deck.twist.size), np.nan)
     if len(deck.line_grids) > 1:
         data["a_deck_max_line"] = np.full((*shape, len(deck.line_grids)), np.nan)
+    fast = "moving" in models and method != "newmark"
+    if refine is not None and fast:
+        data["passage_dt"] = np.full(shape, np.nan)
     say = progress or (lambda _msg: None)
     if sections is not False and sec is None:
         say(f"WARN: {base.name}: no bending moments or shear forces (the bridge gives no "
@@ -663,7 +699,6 @@ def envelope_record(
             elif key.endswith("_static"):  # the fast path's, from its table
                 statics[key[: -len("_static")]][t] = values
 
-    fast = "moving" in models and method != "newmark"
     if fast:  # every train at once: the compiled loop releases the GIL
         start = time.perf_counter()
         _ = deck.sweep_units  # built once, before the threads share the deck
@@ -672,11 +707,20 @@ def envelope_record(
             results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], kmh_to_ms(own), dt,
                                                             free_time, recursion,
                                                             crossings), loaded))  # fmt: skip
+        if refine is not None:
+            results = [refine_near_limit(deck, tr, kmh_to_ms(own), result, dt, *refine,
+                                         free_time, recursion, crossings)
+                       for (_, tr), result in zip(loaded, results, strict=True)]  # fmt: skip
         for t, result in enumerate(results):
             store(models.index("moving"), t, "moving", result)
         elapsed = time.perf_counter() - start
+        again = ""
+        if refine is not None:
+            n_again = sum(int(np.sum(r["passage_dt"] < dt)) for r in results)
+            again = (f"; {n_again} near the deck acceleration's limit run again at "
+                     f"{1e3 * dt / REFINE_STEPS:.4g} ms")  # fmt: skip
         say(f"moving load (fast path): {len(train_list)} train(s) x {own.size} speeds in "
-            f"{elapsed:.2f} s")  # fmt: skip
+            f"{elapsed:.2f} s{again}")  # fmt: skip
     vehicles = [m for m in models if m != "moving"]
     axle_only = [label for label, train in train_list if not isinstance(train, Train)]
     if vehicles and axle_only:  # one line for all of them
@@ -750,7 +794,8 @@ def merge_tracks(records: list[Record]) -> Record:
         else:
             with np.errstate(invalid="ignore"), warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN slices stay NaN
-                pick = np.nanmin if name.endswith(("_min", "_min_static")) else np.nanmax
+                pick = (np.nanmin if name.endswith(("_min", "_min_static"))
+                        or name == "passage_dt" else np.nanmax)  # fmt: skip
                 data[name] = (dims, pick(stack, axis=0), attrs)
     # the ratios and the governing speeds of the merged maxima
     u_max, u_static = data["u_max"][1], data["u_static"][1]
@@ -889,6 +934,10 @@ def _record(deck, models, train_names, speeds, data, u_static, settings, statics
     variables["u_static"] = ("train",), u_static, {
         "units": "m", "positive": "down",
         "long_name": "maximum static displacement at the first output point"}  # fmt: skip
+    if "passage_dt" in data:
+        variables["passage_dt"] = dims, data["passage_dt"], {
+            "units": "s", "long_name": "time step of the moving-load passage (a quarter of "
+            "the check's where its deck acceleration came near the limit)"}  # fmt: skip
     for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
         idx, has = _nan_argmax(data[key], axis=2)
         attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}

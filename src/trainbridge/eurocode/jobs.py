@@ -38,6 +38,8 @@ def envelope_job(check: Check, variant: str, label: str, threads: int = 1,
                              progress=progress, dt=check.dt,
                              recursion=eurocode.CHECK_RECURSION,
                              crossings=eurocode.CHECK_CROSSINGS,
+                             refine=(check.national_annex.deck_acceleration_limit[check.track],
+                                     eurocode.refinement_window(check.f_max, check.dt)),
                              load_distribution=check.load_distribution,
                              irregularity=check.irregularity, run_in=check.run_in,
                              deck=variant_deck(check, variant))  # fmt: skip

@@ -539,6 +539,21 @@ SAMPLING_SHORTFALL = ((10, 1.96, 2.28), (12, 1.42, 1.29), (15, 0.81, 1.09), (20,
                       (25, 0.45, 0.57), (30, 0.37, 0.56))  # fmt: skip
 
 
+#: The refinement window's factor on 1 - cos(pi f_max dt) (refinement_window)
+REFINE_WINDOW_FACTOR = 2.0
+
+
+def refinement_window(f_max: float, dt: float) -> float:
+    """The share below the deck acceleration limit within which a check's moving-load
+    passage is run again at a quarter of the step (envelope.refine_near_limit):
+    REFINE_WINDOW_FACTOR x (1 - cos(pi f_max dt)), twice what a sine at f_max (Hz) loses at
+    most between two samples dt (s) apart. That loss is not a bound where several modes add
+    up at the peak: on the example line's 200 decks the deck acceleration's shortfall
+    against a quarter of the step reached 0.83 of it (0.37 % at 33 steps a period, where it
+    is 0.44 %; 1.96 % at 10, where it is 4.9 %), hence the factor 2."""
+    return REFINE_WINDOW_FACTOR * (1.0 - math.cos(math.pi * min(f_max * dt, 0.5)))
+
+
 def sampling_shortfall(samples: float) -> tuple[float, float, float]:
     """(the SAMPLING_SHORTFALL row's samples, deck acceleration %, section forces %) for a
     step with `samples` steps a period of f_max: the row of the most samples not above it
@@ -562,10 +577,14 @@ def integration_note(vehicle_model: str | None, dt: float, f_max: float | None =
              "section (or a twist point)")  # fmt: skip
     if f_max is not None:
         n, acc, forces = sampling_shortfall(1.0 / (f_max * dt))
+        window = 100 * refinement_window(f_max, dt)
         note += (f"; the peaks are read at those instants, not between them: at {n} or more "
                  f"steps a period the example line's 200 decks read the deck acceleration up "
                  f"to {acc:.2f} % and the section forces and reactions up to {forces:.2f} % "
-                 "below a step four times finer (the unsafe side; docs/performance.md)"
+                 "below a step four times finer (the unsafe side; docs/performance.md); a "
+                 f"passage whose deck acceleration lies within {window:.2g} % below its "
+                 "limit (2 (1 - cos(pi f_max dt))) is run again at a quarter of the step, so "
+                 "that its verdict and the permissible speed are decided there"
                  )  # fmt: skip
     if vehicle_model:
         note += f"; vehicle model {vehicle_model}: Newmark's average acceleration"
