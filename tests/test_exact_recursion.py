@@ -275,7 +275,7 @@ def test_a_pass_near_the_limit_is_decided_at_a_quarter_of_the_step():
     below the limit are run again at a quarter of the step (every speed-wise value that
     passage's, the others untouched, passage_dt says which), so 257 and 258 km/h, under the
     limit at the step, fail as they do at the finer step; the check's job does it."""
-    from trainbridge.envelope import REFINE_STEPS, refine_near_limit
+    from trainbridge.envelope import REFINE_STEPS
     from trainbridge.eurocode import rules
     from trainbridge.eurocode.jobs import envelope_job, variant_deck
     from trainbridge.eurocode.line.bridges import check_of
@@ -289,7 +289,8 @@ def test_a_pass_near_the_limit_is_decided_at_a_quarter_of_the_step():
     coarse = moving_sweep(deck, train, speeds, dt, recursion="exact", crossings=True)
     window = rules.refinement_window(check.f_max, dt)
     assert window == pytest.approx(2 * (1 - np.cos(np.pi * check.f_max * dt)))
-    refined = refine_near_limit(deck, train, speeds, coarse, dt, 3.5, window)
+    refined = moving_sweep(deck, train, speeds, dt, recursion="exact", crossings=True,
+                           refine=(3.5, window))  # fmt: skip
     a = coarse["a_deck_max"]
     near = (a >= (1 - window) * 3.5) & (a < 3.5)
     assert near.any() and (~near).any()

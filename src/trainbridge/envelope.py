@@ -376,6 +376,11 @@ def block_modes(e_modal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ptr, np.nonzero(used)[1].astype(np.int64)
 
 
+#: A passage near the deck acceleration's limit runs again at dt / REFINE_STEPS
+#: (moving_sweep's refine).
+REFINE_STEPS = 4
+
+
 def moving_sweep(
     deck: Deck,
     train: Train | AxleTrain,
@@ -384,6 +389,7 @@ def moving_sweep(
     free_time: float = DEFAULT_FREE_TIME,
     recursion: str = "newmark",
     crossings: bool = False,
+    refine: tuple[float, float] | None = None,
 ) -> dict[str, np.ndarray]:
     """The fast path: u_max, a_max, a_deck_max (arrays over `speeds`, m/s) of `train` as
     moving loads, every speed in one compiled loop (module docstring); with the deck's
@@ -391,23 +397,24 @@ def moving_sweep(
     recursion: each mode's step (integrator.modal_recursion): 'newmark' (the coupled
     kernel's sequence) or 'exact' (exact for the load linear between steps); crossings:
     the section forces also read where an axle crosses a break of their influence lines
-    (SweepUnits.crossings; else at the steps only, as the coupled kernel)."""
+    (SweepUnits.crossings; else at the steps only, as the coupled kernel).
+
+    refine: (limit in m s-2, window share): every passage whose deck acceleration lies in
+    [(1 - window) limit, limit) runs again at dt / REFINE_STEPS on the same tables, all of
+    that speed's values the finer passage's (the train's static extremes are the same at
+    any step), and `passage_dt` (s) gives each speed's step. The peaks read at the steps
+    lie below the passage's (a sampled peak): a pass that close to the limit is decided
+    at the finer step (a check's; rules.refinement_window says how close)."""
     from trainbridge.integrator import kernel_name, modal_recursion
 
     basis = deck.basis
     check_dt(dt, deck.bridge)
     offsets, loads = np.asarray(train.axle_offsets, float), np.asarray(train.axle_loads, float)
     speeds = np.asarray(speeds, dtype=float)
-    steps = np.array([passage_steps(offsets, basis.length, v, dt, free_time) for v in speeds],
-                     dtype=np.int64)  # fmt: skip
-    n_tail = round(max(FILTER_TAIL, 8.0 / deck.cutoff) / dt)
-    sos = postprocess.butterworth_sos(deck.corner, 1.0 / dt)
-    scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
     # the lines the deck maximum is sought on, in one pass: a deck with torsion's two
     # outermost lines (Deck.lines; phi_grid stacks them), or the deck grid
     grids = deck.line_grids or (deck.phi_grid,)
     bound, peak = line_bounds(grids)
-    coef = modal_recursion(basis.omega, basis.zeta, float(dt), recursion)
     phi_out = np.ascontiguousarray(deck.phi_out, dtype=float)
     sec, units = deck.sections, deck.sweep_units
     # tables with one row per front-axle position: G (the modal loads) every dx; and, every
@@ -429,11 +436,36 @@ def moving_sweep(
         from trainbridge.integrator import _moving_sweep_c as sweep
     else:
         from trainbridge._numba_kernel import _moving_sweep as sweep
-    u_max, a_max, a_deck, kept_max, kept_min = sweep(
-        float(dt), coef, dx, np.ascontiguousarray(table), speeds, steps, int(n_tail),
-        phi_out, deck.phi_grid, bound, peak, sos, scratch, e_table,
-        np.ascontiguousarray(e_modal.T), *block_modes(e_modal), ev_row, ev_eff)  # fmt: skip
+    table, e_modal_t = np.ascontiguousarray(table), np.ascontiguousarray(e_modal.T)
+    blocks = block_modes(e_modal)
+
+    def run(v: np.ndarray, step: float) -> list[np.ndarray]:
+        """The kernel over speeds v (m/s) at the step: u_max, a_max, a_deck (speed, line),
+        the kept effects' largest and smallest values (speed, effect)."""
+        steps = np.array([passage_steps(offsets, basis.length, s, step, free_time) for s in v],
+                         dtype=np.int64)  # fmt: skip
+        n_tail = round(max(FILTER_TAIL, 8.0 / deck.cutoff) / step)
+        sos = postprocess.butterworth_sos(deck.corner, 1.0 / step)
+        scratch = np.zeros((int(steps.max()) + n_tail + 1, basis.n_modes))
+        coef = modal_recursion(basis.omega, basis.zeta, float(step), recursion)
+        return list(sweep(float(step), coef, dx, table, v, steps, int(n_tail), phi_out,
+                          deck.phi_grid, bound, peak, sos, scratch, e_table, e_modal_t,
+                          *blocks, ev_row, ev_eff))  # fmt: skip
+
+    raw = run(speeds, dt)
+    passage_dt = np.full(speeds.shape, dt)
+    if refine is not None:
+        limit, window = refine
+        a = raw[2].max(axis=1)
+        near = np.flatnonzero((a >= (1.0 - window) * limit) & (a < limit))
+        if near.size:
+            for whole, fine in zip(raw, run(speeds[near], dt / REFINE_STEPS), strict=True):
+                whole[near] = fine
+            passage_dt[near] = dt / REFINE_STEPS
+    u_max, a_max, a_deck, kept_max, kept_min = raw
     out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck.max(axis=1)}
+    if refine is not None:
+        out["passage_dt"] = passage_dt
     if len(grids) > 1:  # a deck with torsion: each outermost line's
         out["a_deck_max_line"] = a_deck
     if sec is not None:
@@ -538,35 +570,6 @@ def speed_envelope(
     return to_dataset(envelope_record(bridge, trains, speeds_kmh, models, **options))
 
 
-#: A passage near the deck acceleration's limit runs again at dt / REFINE_STEPS
-#: (refine_near_limit).
-REFINE_STEPS = 4
-
-
-def refine_near_limit(deck: Deck, train: Train | AxleTrain, speeds: np.ndarray,
-                      result: dict[str, np.ndarray], dt: float, limit: float, window: float,
-                      free_time: float = DEFAULT_FREE_TIME, recursion: str = "exact",
-                      crossings: bool = True) -> dict[str, np.ndarray]:  # fmt: skip
-    """moving_sweep's `result` over `speeds` (m/s) with every passage whose deck
-    acceleration lies in [(1 - window) limit, limit) run again at dt / REFINE_STEPS: its
-    values at every speed-wise variable replaced (the train's static extremes, the same at
-    any step, kept), and `passage_dt` (s) the step of each speed's passage. The peaks read
-    at the steps lie below the passage's (a sampled peak); a pass that close to the limit
-    is decided at the finer step (rules.refinement_window says how close)."""
-    a = np.asarray(result["a_deck_max"])
-    near = np.flatnonzero((a >= (1.0 - window) * limit) & (a < limit))
-    step = np.full(a.shape, dt)
-    if near.size:
-        fine = moving_sweep(deck, train, np.asarray(speeds)[near], dt / REFINE_STEPS,
-                            free_time, recursion, crossings)  # fmt: skip
-        result = {k: np.array(v, copy=True) for k, v in result.items()}
-        for key, values in fine.items():
-            if not key.endswith("_static"):
-                result[key][near] = values
-        step[near] = dt / REFINE_STEPS
-    return {**result, "passage_dt": step}
-
-
 def envelope_record(
     bridge: BridgeBase | str | Path | None = None,
     trains: str | Sequence[str | Path | Train | AxleTrain] = "hslm",
@@ -614,7 +617,7 @@ def envelope_record(
     crossings: the fast path's section forces also read where an axle crosses a break of
     their influence lines (a check's; moving_sweep); refine: (limit in m s-2, window share):
     the fast path's passages whose deck acceleration lies within the window below the limit
-    run again at dt / REFINE_STEPS (refine_near_limit; a check's), `passage_dt` says which.
+    run again at dt / REFINE_STEPS (moving_sweep; a check's), `passage_dt` says which.
     """
     models = _models(models)
     if isinstance(irregularity, str):
@@ -705,12 +708,8 @@ def envelope_record(
         own = per_model["moving"]
         with ThreadPoolExecutor(_workers(threads, len(train_list))) as pool:
             results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], kmh_to_ms(own), dt,
-                                                            free_time, recursion,
-                                                            crossings), loaded))  # fmt: skip
-        if refine is not None:
-            results = [refine_near_limit(deck, tr, kmh_to_ms(own), result, dt, *refine,
-                                         free_time, recursion, crossings)
-                       for (_, tr), result in zip(loaded, results, strict=True)]  # fmt: skip
+                                                            free_time, recursion, crossings,
+                                                            refine), loaded))  # fmt: skip
         for t, result in enumerate(results):
             store(models.index("moving"), t, "moving", result)
         elapsed = time.perf_counter() - start

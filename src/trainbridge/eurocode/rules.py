@@ -545,7 +545,7 @@ REFINE_WINDOW_FACTOR = 2.0
 
 def refinement_window(f_max: float, dt: float) -> float:
     """The share below the deck acceleration limit within which a check's moving-load
-    passage is run again at a quarter of the step (envelope.refine_near_limit):
+    passage is run again at a quarter of the step (envelope.moving_sweep's refine):
     REFINE_WINDOW_FACTOR x (1 - cos(pi f_max dt)), twice what a sine at f_max (Hz) loses at
     most between two samples dt (s) apart. That loss is not a bound where several modes add
     up at the peak: on the example line's 200 decks the deck acceleration's shortfall
