@@ -310,3 +310,114 @@ def test_a_pass_near_the_limit_is_decided_at_a_quarter_of_the_step():
     assert np.all(record.data["passage_dt"][1][0, 0, on_grid] == dt / REFINE_STEPS)
     assert np.all(record.data["a_deck_max"][1][0, 0, on_grid] > 3.5)
     assert np.nanmax(record.data["passage_dt"][1]) == dt  # the rest at the check's step
+
+
+def test_the_passages_that_could_decide_a_design_value_or_a_verdict_are_picked():
+    """rules.decisive_passages on five speeds, a 10 % window: the deck acceleration within
+    the window below its limit; a sagging moment whose train's largest design effect
+    (dynamic + phi''/2 x static) beats Phi x LM71 picks every speed within the window of
+    the larger of the two, one that Phi x LM71 governs by more than the window none; the
+    uplift's (1 + phi''/2) on the dynamic reaction; the twist within the window below its
+    limit."""
+    from trainbridge.eurocode.rules import decisive_passages
+
+    none = np.zeros(5)
+    out = {"a_deck_max": np.array([3.0, 3.2, 3.4, 3.6, 2.0]),
+           "bending_moment_max": np.array([[80.0, 1.0], [90.0, 1.0], [96.0, 1.0],
+                                           [100.0, 1.0], [50.0, 1.0]]),
+           "bending_moment_max_static": np.array([40.0, 1.0]),
+           "support_reaction_min": -np.array([[0.0], [0.0], [0.0], [0.0], [9.5]]),
+           "support_reaction_min_static": np.zeros(1)}  # fmt: skip
+    pick = decisive_passages(out, 0.1, deck_limit=3.5)
+    np.testing.assert_array_equal(pick, [False, True, True, False, False])
+    # share_pp 0.05: design effects 82, 92, 98, 102, 52 against Phi x LM71 = 101 -> 90.9
+    refs = {"bending_moment_max": np.array([101.0, 5.0])}
+    got = decisive_passages({**out, "a_deck_max": none}, 0.1, references=refs, share_pp=0.05)
+    np.testing.assert_array_equal(got, [False, True, True, True, False])
+    refs = {"bending_moment_max": np.array([120.0, 5.0])}  # 102 < 0.9 x 120: LM71 governs
+    got = decisive_passages({**out, "a_deck_max": none}, 0.1, references=refs, share_pp=0.05)
+    assert not got.any()
+    # the uplift: (1 + 0.05) x 9.5 = 9.975 against Phi x LM71's 10.5 -> 9.45: decisive;
+    # against 11.5 -> 10.35: LM71 governs
+    for ref, expected in ((10.5, True), (11.5, False)):
+        got = decisive_passages({**out, "a_deck_max": none}, 0.1, share_pp=0.05,
+                                references={"support_reaction_min": np.array([ref])})  # fmt: skip
+        np.testing.assert_array_equal(got, [False] * 4 + [expected])
+    twist = {"a_deck_max": none, "twist_max": np.array([[1.0], [1.4], [1.6], [0.2], [0.0]]),
+             "twist_min": -np.array([[0.0], [0.0], [0.0], [1.45], [0.0]])}  # fmt: skip
+    got = decisive_passages(twist, 0.1, share_pp=0.0, twist_limit=1.5)
+    np.testing.assert_array_equal(got, [False, True, False, True, False])
+
+
+def test_an_uplift_passed_at_the_step_within_the_window_is_decided_at_a_quarter_of_it():
+    """The example line's B0082 (10 m, upper mass, HSLM-A7): at 282 km/h (the design speed
+    of 235 km/h) (1 + phi''/2) x the smallest end reaction is 0.9992 of where the support
+    lifts off by the EQU (gamma_G,inf G / gamma_Q) at the check's step, 1.0001 at a quarter
+    and a sixteenth of it: the check's job runs that speed again at a quarter of the step
+    (rules.decisive_passages' uplift), so the uplift fails there as it does at the finer
+    steps; a speed far below the limit and far from every design value is not run again."""
+    from trainbridge.envelope import REFINE_STEPS
+    from trainbridge.eurocode import rules
+    from trainbridge.eurocode.jobs import envelope_job, statics, uplift_limits, variant_deck
+    from trainbridge.eurocode.line.bridges import check_of
+    from trainbridge.eurocode.line.linefile import read_line
+
+    line = read_line("config/lines/example.yaml", quiet=True)
+    check = check_of(line, line.row("B0082"))
+    train, dt = check.train("hslm-a7"), check.dt
+    c = rules.irregularity_share(check.track_maintenance) * statics(
+        check.bridge("upper"), train, check)["phi_pp"]  # fmt: skip
+    limit = uplift_limits(check, np.zeros(2))
+    # gamma_G,inf G / gamma_Q with G = m g of the lower mass at each end of a simple span
+    weight = variant_deck(check, "lower").bridge.mass * 9.81 / 2  # mass: the span's, kg
+    np.testing.assert_allclose(limit, 0.95 * weight / 1.45, rtol=1e-3)
+    deck = variant_deck(check, "upper")
+    speeds = np.array([282.0]) / 3.6
+    lift = {div: (1 + c) * -moving_sweep(deck, train, speeds, dt / div, recursion="exact",
+                                         crossings=True)["support_reaction_min"][0] / limit
+            for div in (1, 16)}  # fmt: skip
+    assert lift[1].max() < 1.0 < lift[16].max()  # the step passes what the finer step fails
+    record = envelope_job(check, "upper", "hslm-a7")
+    kmh = record.coords["speed_kmh"][1]
+    passage_dt = record.data["passage_dt"][1][0, 0]
+    at = kmh == 282.0
+    assert passage_dt[at] == dt / REFINE_STEPS
+    got = (1 + c) * -record.data["support_reaction_min"][1][0, 0][at][0] / limit
+    assert got.max() > 1.0
+    np.testing.assert_allclose(got, lift[16], rtol=2e-4)
+    # 281 km/h reads 0.94 of the limit, within the window (8.9 %) below it, and is no
+    # design value's (0.87 of the train's largest): run again by the uplift's rule alone
+    assert passage_dt[kmh == 281.0] == dt / REFINE_STEPS
+    assert passage_dt[kmh == 200.0] == dt  # away from every limit and design value
+
+
+def test_a_passage_still_deciding_at_the_finer_step_runs_at_a_sixteenth_of_it():
+    """moving_sweep's refine as a function of (output, step): a speed picked at the step
+    runs again at a quarter of it; one picked again there at a sixteenth, every value that
+    passage's; one picked at the step only stays at the quarter; a speed picked at every
+    step stops at REFINE_LEVELS (3) quarterings, a 64th of the step."""
+    from trainbridge.envelope import REFINE_LEVELS, REFINE_STEPS
+
+    deck = Deck.of(_span())
+    train = hslm_a("hslm-a3")
+    speeds = np.array([60.0, 65.0, 70.0])
+    dt = 2e-3
+    asked = []
+
+    def pick(out, step):
+        asked.append(step)
+        return {dt: np.array([False, True, True]),
+                dt / 4: np.array([False, False, True])}.get(step, np.zeros(3, bool))  # fmt: skip
+
+    got = moving_sweep(deck, train, speeds, dt, recursion="exact", crossings=True,
+                       refine=pick)  # fmt: skip
+    assert REFINE_STEPS == 4 and asked == [dt, dt / 4, dt / 16]
+    np.testing.assert_array_equal(got["passage_dt"], [dt, dt / 4, dt / 16])
+    always = moving_sweep(deck, train, speeds[:1], dt, recursion="exact", crossings=True,
+                          refine=lambda out, step: np.ones(1, bool))  # fmt: skip
+    assert REFINE_LEVELS == 3 and always["passage_dt"][0] == dt / 64
+    for k, step in enumerate((dt, dt / 4, dt / 16)):
+        one = moving_sweep(deck, train, speeds[k : k + 1], step, recursion="exact",
+                           crossings=True)  # fmt: skip
+        for key in ("a_deck_max", "u_max", "shear_force_max", "bending_moment_min"):
+            np.testing.assert_array_equal(got[key][k], one[key][0], err_msg=f"{key} {step}")

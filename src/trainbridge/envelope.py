@@ -376,9 +376,13 @@ def block_modes(e_modal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ptr, np.nonzero(used)[1].astype(np.int64)
 
 
-#: A passage near the deck acceleration's limit runs again at dt / REFINE_STEPS
-#: (moving_sweep's refine).
+#: A passage that could decide something runs again at a step REFINE_STEPS times finer
+#: (moving_sweep's refine), and again while it still could at that step, down to
+#: dt / REFINE_STEPS ** REFINE_LEVELS (a function's refine; a (limit, window) one level)
 REFINE_STEPS = 4
+REFINE_LEVELS = 3
+#: moving_sweep's refine: (limit in m s-2, window share), or refine(out, step) -> speeds
+Refine = tuple[float, float] | Callable[[dict[str, np.ndarray], float], np.ndarray]
 
 
 def moving_sweep(
@@ -389,7 +393,7 @@ def moving_sweep(
     free_time: float = DEFAULT_FREE_TIME,
     recursion: str = "newmark",
     crossings: bool = False,
-    refine: tuple[float, float] | None = None,
+    refine: Refine | None = None,
 ) -> dict[str, np.ndarray]:
     """The fast path: u_max, a_max, a_deck_max (arrays over `speeds`, m/s) of `train` as
     moving loads, every speed in one compiled loop (module docstring); with the deck's
@@ -399,12 +403,16 @@ def moving_sweep(
     the section forces also read where an axle crosses a break of their influence lines
     (SweepUnits.crossings; else at the steps only, as the coupled kernel).
 
-    refine: (limit in m s-2, window share): every passage whose deck acceleration lies in
-    [(1 - window) limit, limit) runs again at dt / REFINE_STEPS on the same tables, all of
-    that speed's values the finer passage's (the train's static extremes are the same at
-    any step), and `passage_dt` (s) gives each speed's step. The peaks read at the steps
-    lie below the passage's (a sampled peak): a pass that close to the limit is decided
-    at the finer step (a check's; rules.refinement_window says how close)."""
+    refine: the passages run again at dt / REFINE_STEPS on the same tables, all of that
+    speed's values the finer passage's (the train's static extremes are the same at any
+    step), with `passage_dt` (s) giving each speed's step: (limit in m s-2, window share),
+    every passage whose deck acceleration lies in [(1 - window) limit, limit); or a
+    function of this function's output and a step, refine(out, step), giving the speeds
+    (bool, (speeds,)) that, read at that step, could decide something (a check's:
+    jobs.decisive, rules.decisive_passages): those at dt run again at dt / REFINE_STEPS,
+    those of them it still picks at that step again, down to REFINE_LEVELS times. The
+    peaks read at the steps lie below the passage's (a sampled peak): what they decide,
+    they decide at the finer step."""
     from trainbridge.integrator import kernel_name, modal_recursion
 
     basis = deck.basis
@@ -452,23 +460,14 @@ def moving_sweep(
                           deck.phi_grid, bound, peak, sos, scratch, e_table, e_modal_t,
                           *blocks, ev_row, ev_eff))  # fmt: skip
 
-    raw = run(speeds, dt)
-    passage_dt = np.full(speeds.shape, dt)
-    if refine is not None:
-        limit, window = refine
-        a = raw[2].max(axis=1)
-        near = np.flatnonzero((a >= (1.0 - window) * limit) & (a < limit))
-        if near.size:
-            for whole, fine in zip(raw, run(speeds[near], dt / REFINE_STEPS), strict=True):
-                whole[near] = fine
-            passage_dt[near] = dt / REFINE_STEPS
-    u_max, a_max, a_deck, kept_max, kept_min = raw
-    out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck.max(axis=1)}
-    if refine is not None:
-        out["passage_dt"] = passage_dt
-    if len(grids) > 1:  # a deck with torsion: each outermost line's
-        out["a_deck_max_line"] = a_deck
-    if sec is not None:
+    def collect(raw: list[np.ndarray]) -> dict[str, np.ndarray]:
+        """The kernel's arrays as this function's output."""
+        u_max, a_max, a_deck, kept_max, kept_min = raw
+        out = {"u_max": u_max, "a_max": a_max, "a_deck_max": a_deck.max(axis=1)}
+        if len(grids) > 1:  # a deck with torsion: each outermost line's
+            out["a_deck_max_line"] = a_deck
+        if sec is None:
+            return out
         n_sec, keep, n_kept = sec.sections.size, units.keep, units.n_kept
 
         def placed(values: np.ndarray) -> np.ndarray:  # 0 where no effect is integrated
@@ -487,6 +486,30 @@ def moving_sweep(
             if n_t:
                 out[f"twist_max{suffix}"] = np.maximum(top[..., keep.size - n_t :], 0.0)
                 out[f"twist_min{suffix}"] = np.minimum(bottom[..., keep.size - n_t :], 0.0)
+        return out
+
+    raw = run(speeds, dt)
+    out = collect(raw)
+    if refine is None:
+        return out
+    passage_dt = np.full(speeds.shape, dt)
+    step = dt
+    for _ in range(REFINE_LEVELS if callable(refine) else 1):
+        if callable(refine):
+            near = np.asarray(refine(out, step), dtype=bool)
+        else:
+            limit, window = refine
+            a = out["a_deck_max"]
+            near = (a >= (1.0 - window) * limit) & (a < limit)
+        near = np.flatnonzero(near & (passage_dt == step))  # those at this level
+        if not near.size:
+            break
+        step = step / REFINE_STEPS
+        for whole, fine in zip(raw, run(speeds[near], step), strict=True):
+            whole[near] = fine
+        passage_dt[near] = step
+        out = collect(raw)
+    out["passage_dt"] = passage_dt
     return out
 
 
@@ -591,7 +614,7 @@ def envelope_record(
     deck: Deck | tuple[Deck, ...] | None = None,
     recursion: str = "newmark",
     crossings: bool = False,
-    refine: tuple[float, float] | None = None,
+    refine: Refine | None = None,
 ) -> Record:
     """speed_envelope() as a plain Record (no xarray: what a workflow job writes).
 
@@ -615,9 +638,9 @@ def envelope_record(
     'newmark' (the coupled kernel's sequence: what the paper's studies use) or 'exact'
     (exact for the load linear between steps: what a check uses; moving_sweep);
     crossings: the fast path's section forces also read where an axle crosses a break of
-    their influence lines (a check's; moving_sweep); refine: (limit in m s-2, window share):
-    the fast path's passages whose deck acceleration lies within the window below the limit
-    run again at dt / REFINE_STEPS (moving_sweep; a check's), `passage_dt` says which.
+    their influence lines (a check's; moving_sweep); refine: the fast path's passages run
+    again at finer steps, (limit in m s-2, window share) or a function of a sweep's output
+    and its step giving the speeds (moving_sweep; a check's), `passage_dt` says which.
     """
     models = _models(models)
     if isinstance(irregularity, str):
@@ -715,9 +738,11 @@ def envelope_record(
         elapsed = time.perf_counter() - start
         again = ""
         if refine is not None:
-            n_again = sum(int(np.sum(r["passage_dt"] < dt)) for r in results)
-            again = (f"; {n_again} near the deck acceleration's limit run again at "
-                     f"{1e3 * dt / REFINE_STEPS:.4g} ms")  # fmt: skip
+            steps = np.concatenate([r["passage_dt"] for r in results])
+            again = "".join(f"; {int(np.sum(steps == s))} at {1e3 * s:.4g} ms"
+                            for s in np.unique(steps[steps < dt])[::-1])  # fmt: skip
+            if again:
+                again = f" (that could decide a verdict or a design value{again})"
         say(f"moving load (fast path): {len(train_list)} train(s) x {own.size} speeds in "
             f"{elapsed:.2f} s{again}")  # fmt: skip
     vehicles = [m for m in models if m != "moving"]
@@ -936,7 +961,8 @@ def _record(deck, models, train_names, speeds, data, u_static, settings, statics
     if "passage_dt" in data:
         variables["passage_dt"] = dims, data["passage_dt"], {
             "units": "s", "long_name": "time step of the moving-load passage (a quarter of "
-            "the check's where its deck acceleration came near the limit)"}  # fmt: skip
+            "the check's where its values could decide a verdict or a design value)"
+        }  # fmt: skip
     for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
         idx, has = _nan_argmax(data[key], axis=2)
         attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}

@@ -30,6 +30,7 @@ def envelope_job(check: Check, variant: str, label: str, threads: int = 1,
     from trainbridge.envelope import envelope_record
 
     bridge, train = check.bridge(variant), check.train(label)
+    static = statics(bridge, train, check)
     models = check.models(train)
     speeds = {m: check.speeds(bridge, train, m) for m in models}
     # eq. (6.13)'s additional damping stands in for interaction: moving loads only
@@ -38,13 +39,11 @@ def envelope_job(check: Check, variant: str, label: str, threads: int = 1,
                              progress=progress, dt=check.dt,
                              recursion=eurocode.CHECK_RECURSION,
                              crossings=eurocode.CHECK_CROSSINGS,
-                             refine=(check.national_annex.deck_acceleration_limit[check.track],
-                                     eurocode.refinement_window(check.f_max, check.dt)),
+                             refine=decisive(check, variant, static),
                              load_distribution=check.load_distribution,
                              irregularity=check.irregularity, run_in=check.run_in,
                              deck=variant_deck(check, variant))  # fmt: skip
     record.coords["train"] = (("train",), np.array([label]), {"long_name": "train"})
-    static = statics(bridge, train, check)
     record.data["u_static_full"] = (("train",), np.array([static["u_static_full"]]), {
         "units": "m", "positive": "down", "long_name": "maximum static displacement at the "
         "first output point, every mode up to 30"})  # fmt: skip
@@ -142,30 +141,136 @@ def reference_reactions(bridge: BridgeBase, alpha: float,
             "support_reaction_min": -extreme(-reactions, step, alpha)}  # fmt: skip
 
 
-def _add_lm71_sections(record: Record, bridge: BridgeBase, alpha: float, cache: dict,
-                       variant: str) -> None:  # fmt: skip
-    """lm71_* (and, on a continuous deck, sw0_*) on the envelope's sections and on a
-    profile along the deck (x_profile). `cache` (Check.lm71_sections): the forces already
-    found for (variant, sections) by another train's job of the same check (they depend on
-    the bridge and the sections, not on the train)."""
-    from trainbridge.sections import VARIABLES, Sections
+def reference_forces(bridge: BridgeBase, alpha: float, cache: dict, x: np.ndarray,
+                     side: np.ndarray) -> tuple[np.ndarray, dict]:  # fmt: skip
+    """The static references of EN 1991-2 6.4.6.5(3) (LM71 x alpha, and SW/0 x alpha on a
+    continuous deck): (the profile's x, {model: (the section forces at the sections x,
+    side; along the profile; the support reactions)}), cached in `cache`
+    (Check.lm71_sections) by the bridge and the sections: the statics of a deck do not
+    depend on its mass, so one set serves every variant and train."""
+    from trainbridge.sections import Sections
 
-    x = record.coords["section_x"][1]
-    side = record.coords["section_side"][1]
-    # the statics of a deck do not depend on its mass: one set for every variant
     key = (bridge.describe(), bridge.length, alpha, tuple(x), tuple(side))
     if key not in cache:
         ends = bridge.supports_x
         px = np.unique(np.concatenate([np.linspace(a, b, PROFILE_PER_SPAN + 1)
                                        for a, b in itertools.pairwise(ends)]))  # fmt: skip
         pside = np.where(px >= bridge.length, -1, 1)
-        here = Sections(x, side, ("",) * x.size)
+        here = Sections(np.asarray(x), np.asarray(side), ("",) * len(x))
         profile = Sections(px, pside, ("",) * px.size)
         cache[key] = (px, {model: (reference_section_forces(bridge, here, alpha, model),
                                    reference_section_forces(bridge, profile, alpha, model),
                                    reference_reactions(bridge, alpha, model))
                            for model in reference_models(bridge)})  # fmt: skip
-    px, forces = cache[key]
+    return cache[key]
+
+
+def decisive(check: Check, variant: str, static: dict[str, float]):
+    """The passages a check runs again at a finer step (envelope.moving_sweep's refine, a
+    function of a sweep's output and its step): rules.decisive_passages with the deck
+    acceleration's limit, Phi x the static references of the design values at the moving
+    loads' sections and supports (design_references), the train's phi'' share, the deck
+    twist's limit and the uplift's (uplift_limits), within rules.refinement_window at
+    that step; `static`: the train's `statics` (phi'', Phi)."""
+    share_pp = eurocode.irregularity_share(check.track_maintenance) * static["phi_pp"]
+    references = design_references(check, variant, static["dynamic_factor"])
+    uplift = uplift_limits(check, references.get("support_reaction_min"))
+    twist = None
+    if check.bridge(variant).has_torsion:
+        annex = check.national_annex
+        limit, _ = eurocode.twist_limit(check.line_speed_kmh, annex.twist_limits)
+        twist = min(limit, annex.total_twist_limit / 1e3 - check.track_twist)
+    limit = check.national_annex.deck_acceleration_limit[check.track]
+
+    def passages(out: dict[str, np.ndarray], step: float) -> np.ndarray:
+        """At the check's step, every criterion; at a finer one, the verdicts' (the deck
+        acceleration, the twist, the uplift) only: the design values read there were
+        within the bars (docs/performance.md)."""
+        window = eurocode.refinement_window(check.f_max, step)
+        design = references if step >= check.dt else None
+        return eurocode.decisive_passages(out, window, limit, design, share_pp, twist,
+                                          uplift)  # fmt: skip
+
+    return passages
+
+
+def design_references(check: Check, variant: str, phi: float) -> dict[str, np.ndarray]:
+    """phi (the dynamic factor Phi) x alpha x the larger of LM71 and (continuous decks)
+    SW/0 of each design effect of EN 1991-2 6.4.6.5(3) (rules.DESIGN_EFFECTS) at the moving
+    loads' sections and supports, as magnitudes of the effect's sign (0 where the load
+    makes none of it): what the design rows compare a train's design effect with
+    (verdicts.reference_of, _reaction_reference). Empty without section forces; made once
+    per check and variant."""
+    key = ("design references", variant, phi)
+    if key in check.cache:
+        return check.cache[key]
+    bridge = check.bridge(variant)
+    deck = variant_deck(check, variant)
+    sec = (deck[0] if isinstance(deck, tuple) else deck).sections
+    out = {}
+    if sec is not None and bridge.has_statics:
+        _, forces = reference_forces(bridge, check.classification_factor,
+                                     check.lm71_sections, sec.sections.x,
+                                     sec.sections.side)  # fmt: skip
+        for var in eurocode.DESIGN_EFFECTS:
+            sign = -1.0 if var.endswith("_min") else 1.0
+            values = [sign * np.asarray((reactions if var.startswith("support") else at)[var])
+                      for at, _, reactions in forces.values()]  # fmt: skip
+            out[var] = phi * np.maximum(0.0, np.max(values, axis=0))
+    check.cache[key] = out
+    return out
+
+
+def uplift_limits(check: Check, phi_lift: np.ndarray | None) -> np.ndarray | None:
+    """Per support, the magnitude of (1 + phi''/2) x the smallest dynamic reaction (N) at
+    which it lifts off by the uplift's EQU (verdicts.reaction_rows, _uplift_passes:
+    gamma_Q x (that + the other tracks' lift) against gamma_G,inf x G): gamma_G,inf G /
+    gamma_Q - the other tracks' Phi x alpha x LM71 (SW/0) lift (`phi_lift`, Phi x the
+    references' magnitudes; rules.tracks_loaded), with G the favourable own weight's
+    reaction (the check file's own_weight.favourable, else m g of the lower mass, as
+    verdicts.own_weight); inf at an anchored support. None without section forces; made
+    once per check."""
+    key = ("uplift limits", None if phi_lift is None else tuple(phi_lift))
+    if key in check.cache:
+        return check.cache[key]
+    check.cache[key] = _uplift_limits(check, phi_lift)
+    return check.cache[key]
+
+
+def _uplift_limits(check: Check, phi_lift: np.ndarray | None) -> np.ndarray | None:
+    from trainbridge.sections import SectionModel
+
+    variant = min(check.variants, key=lambda v: check.mass_factor[v])
+    deck = variant_deck(check, variant)
+    sec = (deck[0] if isinstance(deck, tuple) else deck).sections
+    if sec is None or phi_lift is None:
+        return None
+    if "favourable" in check.own_weight:
+        n_sec = sec.sections.size
+        model = SectionModel(check.base_bridge(), sec.sections, np.zeros((n_sec, 0)),
+                             np.zeros((n_sec, 0)), np.zeros(0))  # fmt: skip
+        weight = model.uniform_load_effects(check.own_weight["favourable"])["support_reaction"]
+    else:
+        weight = sec.self_weight_reactions()
+    annex = check.national_annex
+    extra = eurocode.tracks_loaded(check.tracks) - 1.0
+    bound = annex.equ_gamma_g_inf * np.asarray(weight, float) / annex.equ_gamma_q
+    bound = bound - extra * np.asarray(phi_lift, float)
+    anchored = np.array([j + 1 in check.anchored_supports for j in range(bound.size)])
+    return np.where(anchored, np.inf, bound)
+
+
+def _add_lm71_sections(record: Record, bridge: BridgeBase, alpha: float, cache: dict,
+                       variant: str) -> None:  # fmt: skip
+    """lm71_* (and, on a continuous deck, sw0_*) on the envelope's sections and on a
+    profile along the deck (x_profile). `cache` (Check.lm71_sections): the forces already
+    found for (variant, sections) by another train's job of the same check (they depend on
+    the bridge and the sections, not on the train)."""
+    from trainbridge.sections import VARIABLES
+
+    x = record.coords["section_x"][1]
+    side = record.coords["section_side"][1]
+    px, forces = reference_forces(bridge, alpha, cache, x, side)
     for model, (at, along, reactions) in forces.items():
         prefix = REFERENCE_MODELS[model]
         clause = "EN 1991-2 6.3.2(3)" if model == "LM71" else "EN 1991-2 6.3.3, Table 6.1"

@@ -544,14 +544,85 @@ REFINE_WINDOW_FACTOR = 2.0
 
 
 def refinement_window(f_max: float, dt: float) -> float:
-    """The share below the deck acceleration limit within which a check's moving-load
-    passage is run again at a quarter of the step (envelope.moving_sweep's refine):
+    """The share within which a check's moving-load passage is run again at a quarter of
+    the step (decisive_passages: below the deck acceleration's or the twist's limit, of a
+    design value; envelope.moving_sweep's refine):
     REFINE_WINDOW_FACTOR x (1 - cos(pi f_max dt)), twice what a sine at f_max (Hz) loses at
     most between two samples dt (s) apart. That loss is not a bound where several modes add
     up at the peak: on the example line's 200 decks the deck acceleration's shortfall
     against a quarter of the step reached 0.83 of it (0.37 % at 33 steps a period, where it
     is 0.44 %; 1.96 % at 10, where it is 4.9 %), hence the factor 2."""
     return REFINE_WINDOW_FACTOR * (1.0 - math.cos(math.pi * min(f_max * dt, 0.5)))
+
+
+#: The design values a moving-load passage can decide (decisive_passages): the section
+#: forces' and the support reactions' extremes of EN 1991-2 6.4.6.5(3)
+DESIGN_EFFECTS = ("bending_moment_max", "bending_moment_min", "shear_force_max",
+                  "shear_force_min", "support_reaction_max", "support_reaction_min")  # fmt: skip
+
+
+def decisive_passages(
+    out: dict[str, np.ndarray],
+    window: float,
+    deck_limit: float | None = None,
+    references: dict[str, np.ndarray] | None = None,
+    share_pp: float = 0.0,
+    twist_limit: float | None = None,
+    uplift_limit: np.ndarray | None = None,
+) -> np.ndarray:
+    """The speeds (bool, (speeds,)) of one train's moving-load sweep (envelope.moving_sweep's
+    output at the check's step) whose values, were they read up to `window` (a share) low,
+    could decide a verdict or a design value; a check runs them again at a finer step:
+
+    - the deck acceleration (EN 1991-2 6.4.6.2) within the window below `deck_limit`
+      (m s-2): [(1 - window) limit, limit);
+    - a design value of EN 1991-2 6.4.6.5(3) (DESIGN_EFFECTS, per section or support and
+      sign): the train's design effect, the dynamic extreme + share_pp x its static one
+      (share_pp = phi'' x 1/2 careful, x 1 standard maintenance; on the smallest reaction,
+      the uplift's, (1 + share_pp) x the dynamic one), at or above (1 - window) x the larger
+      of the train's largest over the speeds and `references[var]` (Phi x alpha x LM71, or
+      SW/0 where larger, the same sign as a magnitude; 0 where none): a passage that could
+      be its train's largest and beat the static reference. Where Phi x alpha x LM71
+      governs by more than the window, no passage is run again (it is the design value);
+    - the deck twist (EN 1990 A2.4.4.2.2) x (1 + share_pp) within the window below
+      `twist_limit` (m; the smaller of Table A2.7's limit and the total twist's less the
+      track's own);
+    - the uplift's verdict at a speed (EN 1990 Table A2.4(A), EQU; the permissible speed by
+      it): (1 + share_pp) x the smallest dynamic reaction's magnitude within the window
+      below `uplift_limit` (N per support, where it lifts off: gamma_G,inf G / gamma_Q less
+      the other tracks' lift; inf at an anchored support).
+
+    Errs on the side of running more: the window is a share of the larger value, each
+    train against its own largest (not the check's over every train)."""
+    a = np.asarray(out["a_deck_max"], float)
+    mask = np.zeros(a.shape[0], dtype=bool)
+    low = 1.0 - window
+    if deck_limit is not None:
+        mask |= (a >= low * deck_limit) & (a < deck_limit)
+    for var, reference in (references or {}).items():
+        if var not in out:
+            continue
+        sign = -1.0 if var.endswith("_min") else 1.0
+        dyn = sign * np.asarray(out[var], float).reshape(a.shape[0], -1)
+        if var == "support_reaction_min":
+            value = (1.0 + share_pp) * dyn
+        else:
+            static = np.maximum(0.0, sign * np.asarray(out[f"{var}_static"], float).ravel())
+            value = dyn + share_pp * static[None, :]
+        top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
+        floor = low * np.maximum(top, np.asarray(reference, float).ravel())
+        mask |= ((value >= floor[None, :]) & (value > 0.0)).any(axis=1)
+    if twist_limit is not None and "twist_max" in out:
+        twist = (1.0 + share_pp) * np.fmax(np.asarray(out["twist_max"], float),
+                                           -np.asarray(out["twist_min"], float))  # fmt: skip
+        twist = twist.reshape(a.shape[0], -1)
+        mask |= ((twist >= low * twist_limit) & (twist < twist_limit)).any(axis=1)
+    if uplift_limit is not None and "support_reaction_min" in out:
+        lift = (1.0 + share_pp) * np.maximum(0.0, -np.asarray(out["support_reaction_min"], float))
+        lift = lift.reshape(a.shape[0], -1)
+        bound = np.asarray(uplift_limit, float).ravel()[None, :]
+        mask |= ((lift >= low * bound) & (lift < bound)).any(axis=1)
+    return mask
 
 
 def sampling_shortfall(samples: float) -> tuple[float, float, float]:
@@ -582,9 +653,17 @@ def integration_note(vehicle_model: str | None, dt: float, f_max: float | None =
                  f"steps a period the example line's 200 decks read the deck acceleration up "
                  f"to {acc:.2f} % and the section forces and reactions up to {forces:.2f} % "
                  "below a step four times finer (the unsafe side; docs/performance.md); a "
-                 f"passage whose deck acceleration lies within {window:.2g} % below its "
-                 "limit (2 (1 - cos(pi f_max dt))) is run again at a quarter of the step, so "
-                 "that its verdict and the permissible speed are decided there"
+                 f"passage is run again at a quarter of the step where, read that much low, "
+                 f"it could decide something (within {window:.2g} % = 2 (1 - cos(pi f_max "
+                 "dt))): its deck acceleration, deck twist or uplift below the limit, or a "
+                 "section force or support reaction within it of its train's largest and of "
+                 "Phi x alpha x LM71 (SW/0), i.e. a design value of EN 1991-2 6.4.6.5(3) the "
+                 "dynamic effect could govern; a passage whose verdict is still that close "
+                 "at the quarter step (the same rule at that step) again at a sixteenth, and "
+                 "at a 64th; so "
+                 "the verdicts, the permissible speeds and those design values are decided "
+                 "there, and a dynamic value read at the step is one that Phi x alpha x LM71 "
+                 "governs by more than that"
                  )  # fmt: skip
     if vehicle_model:
         note += f"; vehicle model {vehicle_model}: Newmark's average acceleration"
