@@ -739,10 +739,10 @@ def envelope_record(
         again = ""
         if refine is not None:
             steps = np.concatenate([r["passage_dt"] for r in results])
-            again = "".join(f"; {int(np.sum(steps == s))} at {1e3 * s:.4g} ms"
-                            for s in np.unique(steps[steps < dt])[::-1])  # fmt: skip
+            again = ", ".join(f"{int(np.sum(steps == s))} at {1e3 * s:.4g} ms"
+                              for s in np.unique(steps[steps < dt])[::-1])  # fmt: skip
             if again:
-                again = f" (that could decide a verdict or a design value{again})"
+                again = f"; run again where they could decide a verdict or a design value: {again}"
         say(f"moving load (fast path): {len(train_list)} train(s) x {own.size} speeds in "
             f"{elapsed:.2f} s{again}")  # fmt: skip
     vehicles = [m for m in models if m != "moving"]
