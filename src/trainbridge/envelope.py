@@ -492,15 +492,20 @@ def moving_sweep(
     out = collect(raw)
     if refine is None:
         return out
+    if callable(refine):
+        pick, levels = refine, REFINE_LEVELS
+    else:  # the deck acceleration near its limit, one level
+        limit, window = refine
+        levels = 1
+
+        def pick(out: dict[str, np.ndarray], _step: float) -> np.ndarray:
+            a = out["a_deck_max"]
+            return (a >= (1.0 - window) * limit) & (a < limit)
+
     passage_dt = np.full(speeds.shape, dt)
     step = dt
-    for _ in range(REFINE_LEVELS if callable(refine) else 1):
-        if callable(refine):
-            near = np.asarray(refine(out, step), dtype=bool)
-        else:
-            limit, window = refine
-            a = out["a_deck_max"]
-            near = (a >= (1.0 - window) * limit) & (a < limit)
+    for _ in range(levels):
+        near = np.asarray(pick(out, step), dtype=bool)
         near = np.flatnonzero(near & (passage_dt == step))  # those at this level
         if not near.size:
             break

@@ -126,6 +126,13 @@ class SectionModel:
         moment[zero] = 0.0
         return cls(bridge, sections, moment, model.modal_shear, model.inv_omega2, zero)
 
+    @classmethod
+    def static(cls, bridge: BridgeBase, sections: Sections) -> SectionModel:
+        """A model without modes: the static influence lines, the own weight's and a
+        uniform load's effects only (LM71's placing, the permanent loads)."""
+        n_sec = sections.size
+        return cls(bridge, sections, np.zeros((n_sec, 0)), np.zeros((n_sec, 0)), np.zeros(0))
+
     @property
     def reaction_weights(self) -> np.ndarray:
         """W (n_supports, n_sec) with the support reactions R = W V from the shear forces V

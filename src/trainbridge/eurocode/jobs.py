@@ -108,8 +108,7 @@ def reference_section_forces(bridge: BridgeBase, sections, alpha: float,
     from trainbridge.sections import SectionModel
 
     extreme = {"LM71": eurocode.lm71_extreme, "SW/0": eurocode.sw0_extreme}[model]
-    sec = SectionModel(bridge, sections, np.zeros((sections.size, 0)),
-                       np.zeros((sections.size, 0)), np.zeros(0))  # fmt: skip
+    sec = SectionModel.static(bridge, sections)
     n = round(bridge.length / LM71_STEP)
     grid = np.linspace(0.0, bridge.length, n + 1)
     m, _ = sec.influence(grid)
@@ -246,9 +245,7 @@ def _uplift_limits(check: Check, phi_lift: np.ndarray | None) -> np.ndarray | No
     if sec is None or phi_lift is None:
         return None
     if "favourable" in check.own_weight:
-        n_sec = sec.sections.size
-        model = SectionModel(check.base_bridge(), sec.sections, np.zeros((n_sec, 0)),
-                             np.zeros((n_sec, 0)), np.zeros(0))  # fmt: skip
+        model = SectionModel.static(check.base_bridge(), sec.sections)
         weight = model.uniform_load_effects(check.own_weight["favourable"])["support_reaction"]
     else:
         weight = sec.self_weight_reactions()

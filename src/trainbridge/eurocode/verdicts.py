@@ -612,9 +612,7 @@ def own_weight(check: Check, envelopes, favourable: bool) -> dict[str, Any]:
         bridge = check.base_bridge()
         sections = Sections(first.section_x.values, first.section_side.values,
                             tuple(first.section_label.values))  # fmt: skip
-        n_sec = sections.size
-        model = SectionModel(bridge, sections, np.zeros((n_sec, 0)), np.zeros((n_sec, 0)),
-                             np.zeros(0))  # fmt: skip
+        model = SectionModel.static(bridge, sections)
         return {
             **model.uniform_load_effects(load),
             "source": f"the check file's own_weight.{key}, {load / 1e3:g} kN/m",
