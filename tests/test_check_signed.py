@@ -6,6 +6,7 @@ tracks, fatigue), one reading per speed cell, and inputs no bridge can have refu
 test failed on a48596b."""
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -472,3 +473,23 @@ def test_ice3_is_not_covered_by_hslm_a_and_not_because_it_is_a_double_unit():
     assert single["ratio"] == pytest.approx(both["ratio"], rel=1e-3)
     etr = hslm_exceedances([("etr500y", load_train("etr500y"))], WAVELENGTHS, 0.01)[0]
     assert etr["covered"] and etr["ratio"] == pytest.approx(0.963, abs=0.002)
+
+
+@pytest.mark.parametrize("own_weight", [None, {"favourable": 60e3}])
+def test_the_refinements_lift_off_reaction_is_the_uplift_rows(tmp_path, own_weight):
+    """jobs.uplift_limits, where a check runs a passage near lift-off again, holds the same
+    own weight and EQU factors as the uplift rows judge with (verdicts.reaction_rows): its
+    limit x gamma_Q is each row's limit gamma_G,inf G, for m g of the lower mass and for a
+    given own_weight.favourable, at every support of a 15 + 30 + 15 m deck."""
+    from trainbridge.eurocode.jobs import uplift_limits
+
+    check, _, rows = _check(tmp_path, _deck(tmp_path, (15.0, 30.0, 15.0)),
+                            own_weight=own_weight)  # fmt: skip
+    limit = uplift_limits(check, np.zeros(4))
+    head = re.compile(r"(?:no )?uplift at support (\d+) ")
+    uplift = {int(m.group(1)) - 1: r for r in rows
+              if (m := head.match(r["criterion"].lower()))}  # fmt: skip
+    assert sorted(uplift) == [0, 1, 2, 3]
+    for j, row in uplift.items():
+        assert limit[j] * check.national_annex.equ_gamma_q == pytest.approx(row["limit"],
+                                                                             rel=1e-9)  # fmt: skip
