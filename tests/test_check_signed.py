@@ -268,12 +268,14 @@ def _line(tmp_path: Path, rows: str, **settings) -> Path:
 
 def test_der_no_longer_passes_a_16_m_span_that_fails(tmp_path):
     """16 m, 7.1 t/m, f1 10.5 Hz, reinforced concrete, 210 km/h: DER estimates 2.41 m/s2
-    (a 'clear pass' at the old margin 0.3), the time integration gives 3.46 m/s2, within
-    1 % of the 3.5 m/s2 limit. DER's calibration asks for a pass margin above the useful
-    one: it decides clear fails only, and the time integration decides this bridge.
-    (Newmark's recursion at the check's 1 ms, 10 steps per period of f_max = 99.6 Hz, read
-    3.58 m/s2, a FAIL: its period error, 3 % above the converged 3.467 of 0.125 ms; the
-    exact recursion reads 3.463.)"""
+    (a 'clear pass' at the old margin 0.3); the time integration fails it: HSLM-A2 (lower
+    mass) at 151.5 km/h, 3.531 m/s2 against the 3.5 m/s2 limit. DER's calibration asks for
+    a pass margin above the useful one: it decides clear fails only, and the time
+    integration decides this bridge. (The 1 km/h grid alone read 3.463 at 151 km/h, a
+    PASS on the unsafe side: the resonance lobe peaks between 151 and 152 km/h, 3.532 at
+    151.44 km/h at a 16th of the step; the search between the grid's speeds finds it.
+    Newmark's recursion at the check's 1 ms, 10 steps per period of f_max = 99.6 Hz, had
+    read 3.58 on the grid, its period error.)"""
     line = read_line(_line(tmp_path, "S16,1,16,simply_supported,7100,10.5,reinforced_concrete,"
                            "ballasted\n", method="der"), quiet=True)  # fmt: skip
     margins = line.settings["first_pass_margin"]
@@ -285,7 +287,8 @@ def test_der_no_longer_passes_a_16_m_span_that_fails(tmp_path):
     assert estimate["outcome"] == "near the limit"
     rows = run_bridge(check, tmp_path / "out", method="der", margin=margins)
     deck = checks.deck_row(rows)
-    assert deck["verdict"] == "PASS" and deck["value"] == pytest.approx(3.463, abs=0.005)
+    assert deck["verdict"] == "FAIL" and deck["value"] == pytest.approx(3.531, abs=0.003)
+    assert deck["train"] == "hslm-a2" and 151.0 < deck["speed_kmh"] < 152.0
     near = next(r for r in rows if r["criterion"].startswith("first pass by DER"))
     assert "decides clear fails only" in near["criterion"]
     assert "worst bridge-level ratio estimate / time integration" in near["criterion"]

@@ -383,6 +383,9 @@ REFINE_STEPS = 4
 REFINE_LEVELS = 3
 #: moving_sweep's refine: (limit in m s-2, window share), or refine(out, step) -> speeds
 Refine = tuple[float, float] | Callable[[dict[str, np.ndarray], float], np.ndarray]
+#: moving_sweep's peaks: (targets, levels), targets(out) -> (values (speeds, targets),
+#: floors (targets,)), each peak searched by halving `levels` times
+Peaks = tuple[Callable[[dict[str, np.ndarray]], tuple[np.ndarray, np.ndarray]], int]
 
 
 def moving_sweep(
@@ -394,6 +397,7 @@ def moving_sweep(
     recursion: str = "newmark",
     crossings: bool = False,
     refine: Refine | None = None,
+    peaks: Peaks | None = None,
 ) -> dict[str, np.ndarray]:
     """The fast path: u_max, a_max, a_deck_max (arrays over `speeds`, m/s) of `train` as
     moving loads, every speed in one compiled loop (module docstring); with the deck's
@@ -412,7 +416,17 @@ def moving_sweep(
     jobs.decisive, rules.decisive_passages): those at dt run again at dt / REFINE_STEPS,
     those of them it still picks at that step again, down to REFINE_LEVELS times. The
     peaks read at the steps lie below the passage's (a sampled peak): what they decide,
-    they decide at the finer step."""
+    they decide at the finer step.
+
+    peaks: the speeds searched between those given (a check's: jobs.peak_search,
+    rules.peak_targets), (targets, levels): targets(out) gives values (speeds, targets) and
+    a floor per target; every local maximum of a target over the speeds at or above its
+    floor is climbed by halving (its better neighbour at +-1/2 of the speeds' step, then
+    +-1/4, `levels` times, within the speeds' range), and the best speed each climb ends
+    on is added (the
+    probes on the way are not kept): `speed` (m/s) gives the speeds of the output, sorted,
+    `peak_speed` (bool) the ones added, `peak_probes` the passages the search ran. Then
+    the refine."""
     from trainbridge.integrator import kernel_name, modal_recursion
 
     basis = deck.basis
@@ -489,7 +503,13 @@ def moving_sweep(
         return out
 
     raw = run(speeds, dt)
+    added, probes = np.zeros(speeds.shape, dtype=bool), 0
+    if peaks is not None:
+        speeds, raw, added, probes = _climb_peaks(speeds, raw, lambda v: run(v, dt), collect,
+                                                  peaks)  # fmt: skip
     out = collect(raw)
+    if peaks is not None:
+        out.update(speed=speeds, peak_speed=added, peak_probes=probes)
     if refine is None:
         return out
     if callable(refine):
@@ -515,7 +535,66 @@ def moving_sweep(
         passage_dt[near] = step
         out = collect(raw)
     out["passage_dt"] = passage_dt
+    if peaks is not None:
+        out.update(speed=speeds, peak_speed=added, peak_probes=probes)
     return out
+
+
+def _climb_peaks(speeds: np.ndarray, raw: list[np.ndarray], run: Callable, collect: Callable,
+                 peaks: Peaks) -> tuple[np.ndarray, list[np.ndarray], np.ndarray, int]:  # fmt: skip
+    """moving_sweep's peak search: (the speeds with the peaks found added, sorted; the
+    kernel's arrays for them; which were added; how many passages the search ran).
+    run(speeds) -> the kernel's arrays, collect(arrays) -> the sweep's output."""
+    order = np.argsort(speeds)
+    speeds, raw = speeds[order], [r[order] for r in raw]
+    targets, levels = peaks
+    values, floors = targets(collect(raw))
+    values = np.asarray(values, float)
+    lo, hi = speeds[0], speeds[-1]
+    climbs = []  # [target, speed, value, half step]
+    finite = np.where(np.isfinite(values), values, -np.inf)
+    left = np.vstack([np.full((1, values.shape[1]), -np.inf), finite[:-1]])
+    right = np.vstack([finite[1:], np.full((1, values.shape[1]), -np.inf)])
+    gaps = np.diff(speeds)
+    tops = (finite >= left) & (finite >= right) & (finite > 0.0)
+    tops &= finite >= np.asarray(floors, float)[None, :]
+    for i, t in zip(*np.nonzero(tops), strict=True):
+        gap = min(gaps[i - 1] if i > 0 else np.inf, gaps[i] if i < gaps.size else np.inf)
+        if np.isfinite(gap):
+            climbs.append([int(t), float(speeds[i]), float(finite[i, t]), 0.5 * gap])
+    if not climbs:
+        return speeds, raw, np.zeros(speeds.shape, dtype=bool), 0
+    key = {round(float(v), 9): None for v in speeds}  # speed -> (level, row) of a probe
+    probes: list[tuple[list[np.ndarray], np.ndarray]] = []
+    for _ in range(levels):
+        new = sorted({round(c[1] + d * c[3], 9) for c in climbs for d in (-1.0, 1.0)
+                      if lo <= c[1] + d * c[3] <= hi} - key.keys())  # fmt: skip
+        if new:
+            part = run(np.array(new))
+            part_values = np.asarray(targets(collect(part))[0], float)
+            for j, v in enumerate(new):
+                key[v] = (len(probes), j)
+            probes.append((part, part_values))
+        for c in climbs:
+            t, best, _, half = c
+            for d in (-1.0, 1.0):
+                at = key.get(round(best + d * half, 9))
+                if at is not None:  # a probe (a speed given is where the climb started)
+                    got = probes[at[0]][1][at[1], t]
+                    if np.isfinite(got) and got > c[2]:
+                        c[1], c[2] = round(best + d * half, 9), float(got)
+            c[3] = 0.5 * half
+    ends = sorted({c[1] for c in climbs if key.get(round(c[1], 9)) is not None})
+    n_probes = sum(part[1].shape[0] for part in probes)
+    if not ends:
+        return speeds, raw, np.zeros(speeds.shape, dtype=bool), n_probes
+    rows = [key[v] for v in ends]
+    extra = [np.stack([probes[lv][0][k][j] for lv, j in rows]) for k in range(len(raw))]
+    speeds = np.concatenate([speeds, np.array(ends)])
+    added = np.concatenate([np.zeros(speeds.size - len(ends), bool), np.ones(len(ends), bool)])
+    raw = [np.concatenate([r, x]) for r, x in zip(raw, extra, strict=True)]
+    order = np.argsort(speeds, kind="stable")
+    return speeds[order], [r[order] for r in raw], added[order], n_probes
 
 
 def newmark_sweep(
@@ -620,6 +699,7 @@ def envelope_record(
     recursion: str = "newmark",
     crossings: bool = False,
     refine: Refine | None = None,
+    peaks: Peaks | None = None,
 ) -> Record:
     """speed_envelope() as a plain Record (no xarray: what a workflow job writes).
 
@@ -645,7 +725,11 @@ def envelope_record(
     crossings: the fast path's section forces also read where an axle crosses a break of
     their influence lines (a check's; moving_sweep); refine: the fast path's passages run
     again at finer steps, (limit in m s-2, window share) or a function of a sweep's output
-    and its step giving the speeds (moving_sweep; a check's), `passage_dt` says which.
+    and its step giving the speeds (moving_sweep; a check's), `passage_dt` says which;
+    peaks: the fast path's speeds searched between those given near their peaks
+    (moving_sweep; a check's): the speed coordinate holds every speed a train ran (NaN for
+    a train or model at a speed it did not), `peak_speed` (1 where the search added it); on
+    a deck with torsion every track runs every speed any track's search added.
     """
     models = _models(models)
     if isinstance(irregularity, str):
@@ -671,8 +755,17 @@ def envelope_record(
                        load_distribution=load_distribution, irregularity=irregularity,
                        run_in=run_in, recursion=recursion, crossings=crossings,
                        refine=refine)  # fmt: skip
-        return merge_tracks([envelope_record(base, trains, speeds_kmh, models, deck=d,
-                                             **options) for d in deck])  # fmt: skip
+        tracks = [envelope_record(base, trains, speeds_kmh, models, deck=d, peaks=peaks,
+                                  **options) for d in deck]  # fmt: skip
+        if peaks is not None:  # every track at every speed a search added on one of them
+            every = np.unique(np.concatenate([r.coords["speed_kmh"][1] for r in tracks]))
+            for k, d in enumerate(deck):
+                lacking = np.setdiff1d(every, tracks[k].coords["speed_kmh"][1])
+                if lacking.size:
+                    more = envelope_record(base, trains, {"moving": lacking}, ["moving"],
+                                           deck=d, **{**options, "method": "fast"})  # fmt: skip
+                    tracks[k] = concat_speeds(tracks[k], more)
+        return merge_tracks(tracks)
     if deck is None:
         deck = Deck.of(base, zeta, n_modes, sections)
     elif deck.bridge is not base or zeta is not None or n_modes is not None:
@@ -690,6 +783,27 @@ def envelope_record(
         else:
             vehicle_deck = Deck.of(base.with_damping(vehicle_damping), None, deck.basis.n_modes,
                                    sections)  # fmt: skip
+    fast = "moving" in models and method != "newmark"
+    say = progress or (lambda _msg: None)
+    loaded = [(label, distributed(tr, load_distribution)) for label, tr in train_list]
+    if fast:  # every train at once: the compiled loop releases the GIL
+        start = time.perf_counter()
+        _ = deck.sweep_units  # built once, before the threads share the deck
+        own = per_model["moving"]
+        with ThreadPoolExecutor(_workers(threads, len(train_list))) as pool:
+            results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], kmh_to_ms(own), dt,
+                                                            free_time, recursion, crossings,
+                                                            refine, peaks), loaded))  # fmt: skip
+        elapsed = time.perf_counter() - start
+        if peaks is not None:  # the speeds each train ran, km/h: those given, and those added
+            for result in results:
+                kmh = np.empty(result["speed"].shape)
+                kmh[~result["peak_speed"]] = np.sort(own)
+                # to 1e-6 km/h: the search's halvings of the grid's step, less m/s roundings
+                kmh[result["peak_speed"]] = np.round(result["speed"][result["peak_speed"]] * 3.6,
+                                                     6)  # fmt: skip
+                result["speed_kmh"] = kmh
+            speeds = np.unique(np.concatenate([speeds, *[r["speed_kmh"] for r in results]]))
     shape = (len(models), len(train_list), speeds.size)
     data = {k: np.full(shape, np.nan) for k in ("u_max", "a_max", "a_deck_max",
                                                  "car_body_acc_max")}  # fmt: skip
@@ -709,38 +823,31 @@ def envelope_record(
                 statics[key] = np.full((len(train_list), deck.twist.size), np.nan)
     if len(deck.line_grids) > 1:
         data["a_deck_max_line"] = np.full((*shape, len(deck.line_grids)), np.nan)
-    fast = "moving" in models and method != "newmark"
     if refine is not None and fast:
         data["passage_dt"] = np.full(shape, np.nan)
-    say = progress or (lambda _msg: None)
+    if peaks is not None and fast:
+        data["peak_speed"] = np.full(shape, np.nan)
     if sections is not False and sec is None:
         say(f"WARN: {base.name}: no bending moments or shear forces (the bridge gives no "
             "bending stiffness; they need model analytic or fe)")  # fmt: skip
-    loaded = [(label, distributed(tr, load_distribution)) for label, tr in train_list]
     u_static = np.array([postprocess.static_deflection(deck.basis, np.asarray(tr.axle_offsets),
                                                        np.asarray(tr.axle_loads),
                                                        float(base.outputs[0]))
                          for _, tr in loaded])  # fmt: skip
 
     def store(m: int, t: int, model: str, result: dict[str, np.ndarray]) -> None:
-        where = np.searchsorted(speeds, per_model[model])
+        where = np.searchsorted(speeds, result.get("speed_kmh", per_model[model]))
         for key, values in result.items():
-            if key in data:
+            if key == "peak_speed" and key in data:
+                data[key][m, t, where] = np.asarray(values, float)
+            elif key in data:
                 data[key][m, t, where] = values
             elif key.endswith("_static"):  # the fast path's, from its table
                 statics[key[: -len("_static")]][t] = values
 
-    if fast:  # every train at once: the compiled loop releases the GIL
-        start = time.perf_counter()
-        _ = deck.sweep_units  # built once, before the threads share the deck
-        own = per_model["moving"]
-        with ThreadPoolExecutor(_workers(threads, len(train_list))) as pool:
-            results = list(pool.map(lambda tr: moving_sweep(deck, tr[1], kmh_to_ms(own), dt,
-                                                            free_time, recursion, crossings,
-                                                            refine), loaded))  # fmt: skip
+    if fast:
         for t, result in enumerate(results):
             store(models.index("moving"), t, "moving", result)
-        elapsed = time.perf_counter() - start
         again = ""
         if refine is not None:
             steps = np.concatenate([r["passage_dt"] for r in results])
@@ -748,6 +855,11 @@ def envelope_record(
                               for s in np.unique(steps[steps < dt])[::-1])  # fmt: skip
             if again:
                 again = f"; run again where they could decide a verdict or a design value: {again}"
+        if peaks is not None:
+            found = sum(int(np.sum(r["peak_speed"])) for r in results)
+            probes = sum(int(r["peak_probes"]) for r in results)
+            again = (f"; {found} peak(s) found between the speeds by a search of {probes} "
+                     f"passages{again}")  # fmt: skip
         say(f"moving load (fast path): {len(train_list)} train(s) x {own.size} speeds in "
             f"{elapsed:.2f} s{again}")  # fmt: skip
     vehicles = [m for m in models if m != "moving"]
@@ -801,6 +913,38 @@ def _nan_argmax(values: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
     one (not all NaN)."""
     finite = np.isfinite(values)
     return np.argmax(np.where(finite, values, -np.inf), axis=axis), finite.any(axis=axis)
+
+
+def concat_speeds(record: Record, more: Record) -> Record:
+    """`record` with the speeds of `more` (the same bridge and trains, moving loads at
+    other speeds: envelope_record's) added, sorted: every variable on speed_kmh joined
+    along it (NaN for a model `more` has not), the rest `record`'s; the governing speeds
+    found again."""
+    speeds = np.concatenate([record.coords["speed_kmh"][1], more.coords["speed_kmh"][1]])
+    order = np.argsort(speeds, kind="stable")
+    models = list(record.coords["model"][1])
+    at = [models.index(m) for m in more.coords["model"][1]]
+    data = {}
+    for name, (dims, values, attrs) in record.data.items():
+        if "speed_kmh" not in dims:
+            data[name] = (dims, values, attrs)
+            continue
+        axis = dims.index("speed_kmh")
+        values = np.asarray(values, float)
+        extra = np.full((*values.shape[:axis], more.coords["speed_kmh"][1].size,
+                         *values.shape[axis + 1 :]), np.nan)  # fmt: skip
+        if name in more.data:
+            extra[at] = np.asarray(more.data[name][1], float)
+        data[name] = (dims, np.take(np.concatenate([values, extra], axis=axis), order,
+                                    axis=axis), attrs)  # fmt: skip
+    speeds = speeds[order]
+    for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
+        if name in data:
+            idx, has = _nan_argmax(data[key][1], axis=2)
+            data[name] = (data[name][0], np.where(has, speeds[idx], np.nan), data[name][2])
+    coords = {**record.coords, "speed_kmh": (("speed_kmh",), speeds,
+                                             record.coords["speed_kmh"][2])}  # fmt: skip
+    return Record(data, coords, dict(record.attrs))
 
 
 def merge_tracks(records: list[Record]) -> Record:
@@ -963,6 +1107,12 @@ def _record(deck, models, train_names, speeds, data, u_static, settings, statics
     variables["u_static"] = ("train",), u_static, {
         "units": "m", "positive": "down",
         "long_name": "maximum static displacement at the first output point"}  # fmt: skip
+    if "peak_speed" in data:
+        variables["peak_speed"] = dims, data["peak_speed"], {
+            "units": "1", "long_name": "1 where the speed was found by the search between the "
+            "grid's speeds near a peak that could decide a verdict or a design value "
+            "(EN 1991-2 6.4.6.2: smaller steps near resonance), 0 on the grid"
+        }  # fmt: skip
     if "passage_dt" in data:
         variables["passage_dt"] = dims, data["passage_dt"], {
             "units": "s", "long_name": "time step of the moving-load passage (a quarter of "

@@ -266,7 +266,11 @@ class Check:
     @property
     def speed_steps(self) -> str:
         """How the speeds were chosen, in words (the summary and the report)."""
-        text = f"every {MOVING_STEP:g} km/h for the moving loads"
+        text = (f"every {MOVING_STEP:g} km/h for the moving loads, and between those speeds "
+                f"near each peak that could decide a verdict or a design value (within "
+                f"{100 * eurocode.SPEED_REFINE_WINDOW:g} % of its limit, its largest or its "
+                f"reference), by halving down to 1/{2 ** eurocode.SPEED_REFINE_LEVELS:g} of "
+                "that step")  # fmt: skip
         if self.vehicle_model:
             text += (f", every {VEHICLE_STEP:g} km/h for vehicle model {self.vehicle_model} and "
                      f"every {FINE_STEP:g} km/h within +-{100 * FINE_BAND:g} % of each "

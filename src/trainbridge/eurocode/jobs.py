@@ -40,6 +40,7 @@ def envelope_job(check: Check, variant: str, label: str, threads: int = 1,
                              recursion=eurocode.CHECK_RECURSION,
                              crossings=eurocode.CHECK_CROSSINGS,
                              refine=decisive(check, variant, static),
+                             peaks=peak_search(check, variant, static),
                              load_distribution=check.load_distribution,
                              irregularity=check.irregularity, run_in=check.run_in,
                              deck=variant_deck(check, variant))  # fmt: skip
@@ -164,13 +165,24 @@ def reference_forces(bridge: BridgeBase, alpha: float, cache: dict, x: np.ndarra
     return cache[key]
 
 
-def decisive(check: Check, variant: str, static: dict[str, float]):
-    """The passages a check runs again at a finer step (envelope.moving_sweep's refine, a
-    function of a sweep's output and its step): rules.decisive_passages with the deck
-    acceleration's limit, Phi x the static references of the design values at the moving
-    loads' sections and supports (design_references), the train's phi'' share, the deck
-    twist's limit and the uplift's (uplift_limits), within rules.refinement_window at
-    that step; `static`: the train's `statics` (phi'', Phi)."""
+def peak_search(check: Check, variant: str, static: dict[str, float]):
+    """Where a check searches the speed between its grid's (envelope.moving_sweep's peaks):
+    rules.peak_targets with what `decisive` judges (the deck acceleration's limit, the
+    design values' references, phi'', the twist's and the uplift's limits), within
+    rules.SPEED_REFINE_WINDOW, by halving rules.SPEED_REFINE_LEVELS times."""
+    share_pp, references, limit, twist, uplift = _decision_inputs(check, variant, static)
+
+    def targets(out: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        return eurocode.peak_targets(out, eurocode.SPEED_REFINE_WINDOW, limit, references,
+                                     share_pp, twist, uplift)  # fmt: skip
+
+    return targets, eurocode.SPEED_REFINE_LEVELS
+
+
+def _decision_inputs(check: Check, variant: str, static: dict[str, float]) -> tuple:
+    """(phi'' share, the design values' references, the deck acceleration's limit, the
+    twist's limit or None, the uplift's limits) of one train and variant: what decisive and
+    peak_search judge a sweep's values against."""
     share_pp = eurocode.irregularity_share(check.track_maintenance) * static["phi_pp"]
     references = design_references(check, variant, static["dynamic_factor"])
     uplift = uplift_limits(check, references.get("support_reaction_min"))
@@ -180,6 +192,17 @@ def decisive(check: Check, variant: str, static: dict[str, float]):
         limit, _ = eurocode.twist_limit(check.line_speed_kmh, annex.twist_limits)
         twist = min(limit, annex.total_twist_limit / 1e3 - check.track_twist)
     limit = check.national_annex.deck_acceleration_limit[check.track]
+    return share_pp, references, limit, twist, uplift
+
+
+def decisive(check: Check, variant: str, static: dict[str, float]):
+    """The passages a check runs again at a finer step (envelope.moving_sweep's refine, a
+    function of a sweep's output and its step): rules.decisive_passages with the deck
+    acceleration's limit, Phi x the static references of the design values at the moving
+    loads' sections and supports (design_references), the train's phi'' share, the deck
+    twist's limit and the uplift's (uplift_limits), within rules.refinement_window at
+    that step; `static`: the train's `statics` (phi'', Phi)."""
+    share_pp, references, limit, twist, uplift = _decision_inputs(check, variant, static)
 
     def passages(out: dict[str, np.ndarray], step: float) -> np.ndarray:
         """At the check's step, every criterion; at a finer one, the verdicts' (the deck

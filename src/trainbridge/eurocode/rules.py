@@ -594,35 +594,95 @@ def decisive_passages(
 
     Errs on the side of running more: the window is a share of the larger value, each
     train against its own largest (not the check's over every train)."""
-    a = np.asarray(out["a_deck_max"], float)
-    mask = np.zeros(a.shape[0], dtype=bool)
     low = 1.0 - window
+    mask = np.zeros(np.asarray(out["a_deck_max"]).shape[0], dtype=bool)
+    for value, limit, reference in _criteria(out, deck_limit, references, share_pp,
+                                             twist_limit, uplift_limit):  # fmt: skip
+        if limit is not None:  # a verdict at each speed: read low, it could pass wrongly
+            mask |= ((value >= low * limit) & (value < limit)).any(axis=1)
+        else:  # a design value: the train's largest, where it could beat the reference
+            top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
+            floor = low * np.maximum(top, reference)
+            mask |= ((value >= floor[None, :]) & (value > 0.0)).any(axis=1)
+    return mask
+
+
+def _criteria(out: dict[str, np.ndarray], deck_limit: float | None,
+              references: dict[str, np.ndarray] | None, share_pp: float,
+              twist_limit: float | None, uplift_limit: np.ndarray | None):  # fmt: skip
+    """What a moving-load sweep's values decide (decisive_passages, peak_targets): per
+    criterion (value (speeds, columns), limit (columns) of a verdict at each speed or None,
+    reference (columns) of a design value or None), as decisive_passages describes them."""
+    a = np.asarray(out["a_deck_max"], float)
+    n = a.shape[0]
     if deck_limit is not None:
-        mask |= (a >= low * deck_limit) & (a < deck_limit)
+        yield a.reshape(n, 1), np.array([deck_limit], float), None
     for var, reference in (references or {}).items():
         if var not in out:
             continue
         sign = -1.0 if var.endswith("_min") else 1.0
-        dyn = sign * np.asarray(out[var], float).reshape(a.shape[0], -1)
+        dyn = sign * np.asarray(out[var], float).reshape(n, -1)
         if var == "support_reaction_min":
             value = (1.0 + share_pp) * dyn
         else:
             static = np.maximum(0.0, sign * np.asarray(out[f"{var}_static"], float).ravel())
             value = dyn + share_pp * static[None, :]
-        top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
-        floor = low * np.maximum(top, np.asarray(reference, float).ravel())
-        mask |= ((value >= floor[None, :]) & (value > 0.0)).any(axis=1)
+        yield value, None, np.asarray(reference, float).ravel()
     if twist_limit is not None and "twist_max" in out:
         twist = (1.0 + share_pp) * np.fmax(np.asarray(out["twist_max"], float),
                                            -np.asarray(out["twist_min"], float))  # fmt: skip
-        twist = twist.reshape(a.shape[0], -1)
-        mask |= ((twist >= low * twist_limit) & (twist < twist_limit)).any(axis=1)
+        twist = twist.reshape(n, -1)
+        yield twist, np.full(twist.shape[1], twist_limit, float), None
     if uplift_limit is not None and "support_reaction_min" in out:
         lift = (1.0 + share_pp) * np.maximum(0.0, -np.asarray(out["support_reaction_min"], float))
-        lift = lift.reshape(a.shape[0], -1)
-        bound = np.asarray(uplift_limit, float).ravel()[None, :]
-        mask |= ((lift >= low * bound) & (lift < bound)).any(axis=1)
-    return mask
+        lift = lift.reshape(n, -1)
+        yield lift, np.asarray(uplift_limit, float).ravel(), None
+
+
+#: A check's moving loads run every 1 km/h (checkfile.MOVING_STEP); around each peak of
+#: that grid which could decide something, read up to this share low, the speed is searched
+#: further (peak_targets, envelope.moving_sweep's peaks): twice the largest shortfall of the
+#: 1 km/h grid against 0.1 km/h measured on the example line's decision quantities (its deck
+#: acceleration 4.0 % low on a 35 m span of zeta 0.5 %, B0002 with HSLM-A1 at 189.5 km/h:
+#: a resonance lobe is a few km/h wide where the damping is low; benchmarks/bench_speed_grid.py)
+SPEED_REFINE_WINDOW = 0.1
+#: ... by halving: the peak's neighbours at +-1/2, then +-1/4, +-1/8 of the grid's step
+SPEED_REFINE_LEVELS = 3
+
+
+def peak_targets(
+    out: dict[str, np.ndarray],
+    window: float = SPEED_REFINE_WINDOW,
+    deck_limit: float | None = None,
+    references: dict[str, np.ndarray] | None = None,
+    share_pp: float = 0.0,
+    twist_limit: float | None = None,
+    uplift_limit: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """What a check searches between the speeds of its grid (EN 1991-2 6.4.6.2: smaller
+    steps near resonance; envelope.moving_sweep's peaks): the values (speeds, targets) of
+    every quantity decisive_passages judges (the deck acceleration, each design effect of
+    EN 1991-2 6.4.6.5(3), the twist, the uplift) and the displacement u_max, with a floor
+    per target: a local maximum over the speeds at or above its floor is a peak searched.
+    The floor is (1 - window) x the smaller of the limit and the largest value for a
+    verdict at each speed (a peak that could reach the limit, or is the criterion's value);
+    (1 - window) x the larger of the train's largest and the reference for a design value
+    (decisive_passages); (1 - window) x the largest for u_max (the displacement's design
+    value and phi'_dyn), and for the deck acceleration where no limit is given."""
+    low = 1.0 - window
+    columns, floors = [], []
+    if deck_limit is None:  # no limit given: the deck acceleration's largest
+        deck_limit = math.inf
+    for value, limit, reference in _criteria(out, deck_limit, references, share_pp,
+                                             twist_limit, uplift_limit):  # fmt: skip
+        top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
+        floors.append(low * (np.minimum(limit, top) if limit is not None
+                             else np.maximum(top, reference)))  # fmt: skip
+        columns.append(value)
+    u = np.asarray(out["u_max"], float).reshape(-1, 1)
+    columns.append(u)
+    floors.append(low * np.nanmax(np.where(np.isfinite(u), u, -np.inf), axis=0))
+    return np.concatenate(columns, axis=1), np.concatenate(floors)
 
 
 def sampling_shortfall(samples: float) -> tuple[float, float, float]:
