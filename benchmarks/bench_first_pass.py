@@ -84,7 +84,7 @@ def peaks(check) -> dict[str, float]:
     train and variant of the time integration's."""
     from trainbridge.envelope import envelope_record
     from trainbridge.eurocode import firstpass
-    from trainbridge.eurocode.rules import CHECK_RECURSION
+    from trainbridge.eurocode.rules import CHECK_RECURSION, SPEED_REFINE_LEVELS, peak_targets
     from trainbridge.eurocode.verdicts import _worst, at_design_speeds
     from trainbridge.io import to_dataset
 
@@ -93,9 +93,12 @@ def peaks(check) -> dict[str, float]:
     for variant in check.variants:
         bridge = check.bridge(variant)
         speeds = check.speeds(bridge, trains[0][1], "moving")
+        # as a check reads its largest: the peaks searched between the speeds, and those
+        # within the refinement's window of the train's largest run at finer steps
         ds = to_dataset(envelope_record(bridge, [t for _, t in trains], speeds,
                                         sections=False, threads=2, dt=check.dt,
-                                        recursion=CHECK_RECURSION))  # fmt: skip
+                                        recursion=CHECK_RECURSION, refine=_near_largest(check),
+                                        peaks=(peak_targets, SPEED_REFINE_LEVELS)))  # fmt: skip
         for t, (label, _) in enumerate(trains):
             envelopes[(variant, label)] = ds.isel(train=[t]).assign_coords(train=[label])
     limit = {"limit": 1.0}
@@ -108,6 +111,19 @@ def peaks(check) -> dict[str, float]:
         out[m] = worst["value"] if worst else math.nan
         out[f"{m}_train"] = worst["train"] if worst else ""
     return out
+
+
+def _near_largest(check):
+    """A check's refine for the largest deck acceleration of each train: the passages
+    within rules.refinement_window of it, again at each finer step (what a check runs again
+    where it could decide; here the largest itself is what the calibration compares)."""
+    from trainbridge.eurocode.rules import refinement_window
+
+    def pick(out, step):
+        a = np.asarray(out["a_deck_max"], float)
+        return a >= (1.0 - refinement_window(check.f_max, step)) * np.nanmax(a)
+
+    return pick
 
 
 def margins(bridges: list[dict], m: str) -> dict[str, float]:

@@ -27,16 +27,18 @@ if TYPE_CHECKING:
 #: The first pass's methods
 METHODS = ("lir", "der")
 OUTCOMES = ("clear pass", "clear fail", "near the limit")
-#: The calibration set (benchmarks/bench_first_pass.py --n 240 --seed 35, 2026-12-20: the
-#: time integration by the check's exact recursion; Newmark's of 2026-12-19 gave LIR 0.726
-#: .. 1.070 and DER 0.660 .. 1.167, the same margins)
+#: The calibration set (benchmarks/bench_first_pass.py --n 240 --seed 35, 2026-12-25: the
+#: time integration as a check reads its largest, the exact recursion with the peaks
+#: searched between the 1 km/h grid's speeds and run again at finer steps; 2026-12-20 on
+#: the grid at the check's step gave LIR 0.725 .. 1.070 and DER 0.663 .. 1.172, and
+#: Newmark's of 2026-12-19 LIR 0.726 .. 1.070 and DER 0.660 .. 1.167: the same margins)
 CALIBRATION_SET = ("240 generated simply supported spans: L 7-50 m, f1 0.7 x the lower to "
                    "1.3 x the upper limit of Figure 6.10, damping 0.5-3 %, 3-30 t/m, target "
                    "speeds 160-350 km/h, the ten HSLM-A and five real trains, both mass "
                    "variants")  # fmt: skip
 #: Per method, the smallest and the largest bridge-level ratio estimate / time integration
 #: over the calibration set
-CALIBRATION = {"lir": (0.725, 1.070), "der": (0.663, 1.172)}
+CALIBRATION = {"lir": (0.723, 1.067), "der": (0.660, 1.171)}
 #: The reserve added to each margin the calibration asks for (the tool's choice: the set's
 #: worst bridge is not the worst bridge there is)
 RESERVE = 0.10
