@@ -23,16 +23,14 @@ permissible speed by the deck acceleration (EN 1991-2 6.4.6.2 read backwards) mo
 
 from __future__ import annotations
 
-import argparse
 import multiprocessing
-import os
 import warnings
 from functools import partial
 from pathlib import Path
 
 import numpy as np
+from _line_bench import line_arguments
 
-ROOT = Path(__file__).resolve().parents[1]
 GROUPS = {
     "u": ("u_max",),
     "a": ("a_deck_max",),
@@ -174,17 +172,7 @@ def _missed(ds, key: str, label: str, variant: str, ref: np.ndarray,
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--line", default=str(ROOT / "config" / "lines" / "example.yaml"))
-    parser.add_argument("--results", default=str(ROOT / "results"))
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--bridges", default="", help="ids, comma-separated (default: all)")
-    args = parser.parse_args()
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    from trainbridge.eurocode.line.linefile import read_line
-
-    ids = args.bridges.split(",") if args.bridges else [r.id for r in read_line(
-        args.line, quiet=True).rows]  # fmt: skip
+    args, ids = line_arguments(__doc__.splitlines()[0])
     work = partial(bridge_errors, line_path=args.line, results=args.results)
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         rows = []

@@ -18,16 +18,14 @@ each against the largest of all; then the worst over the line.
 
 from __future__ import annotations
 
-import argparse
 import multiprocessing
-import os
 import warnings
 from functools import partial
 from pathlib import Path
 
 import numpy as np
+from _line_bench import line_arguments
 
-ROOT = Path(__file__).resolve().parents[1]
 #: the targets of rules.peak_targets by group: its columns come in this order
 GROUPS = ("a", "design", "twist", "uplift", "u")
 SPAN = 1.0  # km/h either side of a peak
@@ -127,17 +125,7 @@ def _groups(out: dict, n: int, check) -> list[str]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--line", default=str(ROOT / "config" / "lines" / "example.yaml"))
-    parser.add_argument("--results", default=str(ROOT / "results"))
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--bridges", default="", help="ids, comma-separated (default: all)")
-    args = parser.parse_args()
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    from trainbridge.eurocode.line.linefile import read_line
-
-    ids = args.bridges.split(",") if args.bridges else [r.id for r in read_line(
-        args.line, quiet=True).rows]  # fmt: skip
+    args, ids = line_arguments(__doc__.splitlines()[0])
     work = partial(bridge_shortfalls, line_path=args.line, results=args.results)
     line_worst = {g: [0.0, 0.0, ""] for g in GROUPS}
     below = {g: [0, 0] for g in GROUPS}
