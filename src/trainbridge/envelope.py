@@ -508,10 +508,19 @@ def moving_sweep(
         speeds, raw, added, probes = _climb_peaks(speeds, raw, lambda v: run(v, dt), collect,
                                                   peaks)  # fmt: skip
     out = collect(raw)
+    if refine is not None:
+        out = _refine_steps(out, raw, speeds, dt, refine, run, collect)
     if peaks is not None:
         out.update(speed=speeds, peak_speed=added, peak_probes=probes)
-    if refine is None:
-        return out
+    return out
+
+
+def _refine_steps(out: dict[str, np.ndarray], raw: list[np.ndarray], speeds: np.ndarray,
+                  dt: float, refine: Refine, run: Callable,
+                  collect: Callable) -> dict[str, np.ndarray]:  # fmt: skip
+    """moving_sweep's refine: the passages it picks run again at finer steps, their rows of
+    the kernel's arrays `raw` replaced; the output of the whole, with `passage_dt`.
+    run(speeds, step) -> the kernel's arrays, collect(arrays) -> the sweep's output."""
     if callable(refine):
         pick, levels = refine, REFINE_LEVELS
     else:  # the deck acceleration near its limit, one level
@@ -535,8 +544,6 @@ def moving_sweep(
         passage_dt[near] = step
         out = collect(raw)
     out["passage_dt"] = passage_dt
-    if peaks is not None:
-        out.update(speed=speeds, peak_speed=added, peak_probes=probes)
     return out
 
 
@@ -838,9 +845,7 @@ def envelope_record(
     def store(m: int, t: int, model: str, result: dict[str, np.ndarray]) -> None:
         where = np.searchsorted(speeds, result.get("speed_kmh", per_model[model]))
         for key, values in result.items():
-            if key == "peak_speed" and key in data:
-                data[key][m, t, where] = np.asarray(values, float)
-            elif key in data:
+            if key in data:  # peak_speed's bools as 1.0 / 0.0
                 data[key][m, t, where] = values
             elif key.endswith("_static"):  # the fast path's, from its table
                 statics[key[: -len("_static")]][t] = values
@@ -908,6 +913,17 @@ def envelope_record(
                    settings, statics)  # fmt: skip
 
 
+#: The governing speeds an envelope holds per (model, train): (its variable, the maximum's)
+GOVERNING = (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max"))
+
+
+def _governing_speed(values: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+    """The speed (km/h) of the largest of `values` (model, train, speed), NaN left out (NaN
+    where there is none)."""
+    idx, has = _nan_argmax(values, axis=2)
+    return np.where(has, speeds[idx], np.nan)
+
+
 def _nan_argmax(values: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
     """The index of the largest value along `axis`, NaN left out, and whether there is
     one (not all NaN)."""
@@ -938,10 +954,9 @@ def concat_speeds(record: Record, more: Record) -> Record:
         data[name] = (dims, np.take(np.concatenate([values, extra], axis=axis), order,
                                     axis=axis), attrs)  # fmt: skip
     speeds = speeds[order]
-    for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
+    for name, key in GOVERNING:
         if name in data:
-            idx, has = _nan_argmax(data[key][1], axis=2)
-            data[name] = (data[name][0], np.where(has, speeds[idx], np.nan), data[name][2])
+            data[name] = (data[name][0], _governing_speed(data[key][1], speeds), data[name][2])
     coords = {**record.coords, "speed_kmh": (("speed_kmh",), speeds,
                                              record.coords["speed_kmh"][2])}  # fmt: skip
     return Record(data, coords, dict(record.attrs))
@@ -977,9 +992,8 @@ def merge_tracks(records: list[Record]) -> Record:
     data["daf_u"] = (data["daf_u"][0], daf, data["daf_u"][2])
     data["phi_dyn"] = (data["phi_dyn"][0], daf - 1.0, data["phi_dyn"][2])
     speeds = first.coords["speed_kmh"][1]
-    for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
-        idx, has = _nan_argmax(data[key][1], axis=2)
-        data[name] = (data[name][0], np.where(has, speeds[idx], np.nan), data[name][2])
+    for name, key in GOVERNING:
+        data[name] = (data[name][0], _governing_speed(data[key][1], speeds), data[name][2])
     decks = np.stack([np.asarray(r.data["a_deck_max"][1], float) for r in records])
     governing, has = _nan_argmax(decks, axis=0)
     data["governing_track"] = (("model", "train", "speed_kmh"),
@@ -1118,10 +1132,9 @@ def _record(deck, models, train_names, speeds, data, u_static, settings, statics
             "units": "s", "long_name": "time step of the moving-load passage (a quarter of "
             "the check's where its values could decide a verdict or a design value)"
         }  # fmt: skip
-    for name, key in (("governing_speed_kmh", "a_deck_max"), ("governing_speed_u_kmh", "u_max")):
-        idx, has = _nan_argmax(data[key], axis=2)
+    for name, key in GOVERNING:
         attrs = {"units": "km h-1", "long_name": f"speed of the largest {key}"}
-        variables[name] = (("model", "train"), np.where(has, speeds[idx], np.nan), attrs)
+        variables[name] = (("model", "train"), _governing_speed(data[key], speeds), attrs)
     for dim, kinds in (("section", SECTION_VARIABLES), ("support", REACTION_VARIABLES),
                        ("twist_point", TWIST_VARIABLES)):  # fmt: skip
         for name, (units, long_name) in kinds.items():

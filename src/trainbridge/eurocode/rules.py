@@ -601,10 +601,15 @@ def decisive_passages(
         if limit is not None:  # a verdict at each speed: read low, it could pass wrongly
             mask |= ((value >= low * limit) & (value < limit)).any(axis=1)
         else:  # a design value: the train's largest, where it could beat the reference
-            top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
+            top = _largest(value)
             floor = low * np.maximum(top, reference)
             mask |= ((value >= floor[None, :]) & (value > 0.0)).any(axis=1)
     return mask
+
+
+def _largest(value: np.ndarray) -> np.ndarray:
+    """Per column, the largest finite value over the speeds (-inf where none is)."""
+    return np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
 
 
 def _criteria(out: dict[str, np.ndarray], deck_limit: float | None,
@@ -641,9 +646,9 @@ def _criteria(out: dict[str, np.ndarray], deck_limit: float | None,
 
 #: A check's moving loads run every 1 km/h (checkfile.MOVING_STEP); around each peak of
 #: that grid which could decide something, read up to this share low, the speed is searched
-#: further (peak_targets, envelope.moving_sweep's peaks): twice the largest shortfall of the
-#: 1 km/h grid against 0.1 km/h measured on the example line's decision quantities (its deck
-#: acceleration 4.0 % low on a 35 m span of zeta 0.5 %, B0002 with HSLM-A1 at 189.5 km/h:
+#: further (peak_targets, envelope.moving_sweep's peaks): more than twice the largest
+#: shortfall of the 1 km/h grid against 0.1 km/h measured on the example line's deck
+#: acceleration (3.8 % low on a 35 m span of zeta 0.5 %, B0002 with HSLM-A1 near 189.5 km/h:
 #: a resonance lobe is a few km/h wide where the damping is low; benchmarks/bench_speed_grid.py)
 SPEED_REFINE_WINDOW = 0.1
 #: ... by halving: the peak's neighbours at +-1/2, then +-1/4, +-1/8 of the grid's step
@@ -675,13 +680,13 @@ def peak_targets(
         deck_limit = math.inf
     for value, limit, reference in _criteria(out, deck_limit, references, share_pp,
                                              twist_limit, uplift_limit):  # fmt: skip
-        top = np.nanmax(np.where(np.isfinite(value), value, -np.inf), axis=0)
+        top = _largest(value)
         floors.append(low * (np.minimum(limit, top) if limit is not None
                              else np.maximum(top, reference)))  # fmt: skip
         columns.append(value)
     u = np.asarray(out["u_max"], float).reshape(-1, 1)
     columns.append(u)
-    floors.append(low * np.nanmax(np.where(np.isfinite(u), u, -np.inf), axis=0))
+    floors.append(low * _largest(u))
     return np.concatenate(columns, axis=1), np.concatenate(floors)
 
 
