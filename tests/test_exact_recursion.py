@@ -139,19 +139,29 @@ def test_a_check_runs_the_exact_recursion_with_crossings_and_says_so():
     assert record.attrs["fast_path_recursion"] == "exact"
     assert record.attrs["fast_path_crossings"] == 1
     # the summary says how the speeds were chosen, and they were so chosen: the grid every
-    # 1 km/h, the peaks searched between its speeds at multiples of 1/8 km/h
+    # 1 km/h, the peaks searched between its speeds at multiples of 1/8 km/h, or of a
+    # finer halving where the damping allows a sharper lobe (rules.speed_levels)
+    from trainbridge.eurocode import rules
+    from trainbridge.eurocode.jobs import variant_deck
+
     speeds = record.coords["speed_kmh"][1]
     added = record.data["peak_speed"][1][0, 0] == 1.0
     assert set(np.round(np.diff(speeds[~added]), 9)) == {1.0}
     assert 0 < added.sum() < 0.2 * speeds.size
-    eighths = 8 * speeds[added]
-    np.testing.assert_allclose(eighths, np.round(eighths), atol=1e-6)
+    zeta = float(variant_deck(check, check.variants[0]).basis.zeta.min())
+    # a climb started within 1/2 km/h below at the most: the most halvings it could take
+    levels = rules.speed_levels(speeds[added] - 0.5, np.full(added.sum(), 0.5), zeta)
+    steps = 2.0**levels * speeds[added]  # the last probe's step: 1 / 2^levels km/h
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-6)
     assert not np.isin(speeds[added], speeds[~added]).any()
     assert check.speed_steps.startswith(
         "every 1 km/h for the moving loads, and between those "
         "speeds near each peak that could decide a verdict"
     )
-    assert "down to 1/8 of that step (EN 1991-2 6.4.6.2" in check.speed_steps
+    assert (
+        "down to 1/8 of that step, or to 1/64 where such a lobe is sharper (EN 1991-2 "
+        "6.4.6.2" in check.speed_steps
+    )
     with_vehicles = load_check("config/checks/liu2009_34m.yaml")
     assert "every 5 km/h for vehicle model c" in with_vehicles.speed_steps
 

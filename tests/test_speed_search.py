@@ -27,7 +27,7 @@ def _collect(raw):
     return {"u_max": raw[0], "a_deck_max": raw[2][:, 0]}
 
 
-def _targets(out):
+def _targets(out, _speeds):
     a = np.asarray(out["a_deck_max"])[:, None]
     return a, np.array([0.5 * a.max()])
 
@@ -111,3 +111,80 @@ def test_a_deck_with_torsion_runs_every_speed_a_search_added_on_every_track():
     assert np.isfinite(per_track).all()  # no speed left out on a track
     grid = record.coords["speed_kmh"][1][~added]
     assert set(np.round(np.diff(grid), 9)) == {1.0}
+
+
+def _short_stiff_span(tmp_path):
+    """A deck built to break a fixed window: a 6 m simple span of 28 t/m, f1 25 Hz, zeta
+    0.5 % (below Table 6.6), ballasted (3.5 m s-2), as a user's line file and inventory."""
+    from trainbridge.eurocode.line.bridges import check_of
+    from trainbridge.eurocode.line.linefile import read_line
+
+    (tmp_path / "short.yaml").write_text(
+        "description: a short stiff span\ntrains: [hslm, ice3]\nline_speed_kmh: 200\n"
+        "target_speed_kmh: 250\nmass_factor: {lower: 0.95, upper: 1.1}\n"
+        "track_maintenance: careful\n"
+    )
+    (tmp_path / "short.csv").write_text(
+        "id,chainage_km,spans_m,support,mass_per_length_kg_m,f1_hz,damping,track\r\n"
+        "S6,1.0,6,simply_supported,28000,25,0.5,ballasted\r\n"
+    )
+    line = read_line(str(tmp_path / "short.yaml"), quiet=True)
+    return check_of(line, line.row("S6"))
+
+
+def test_a_lobe_the_grid_reads_15_per_cent_low_is_searched_where_the_damping_is_low(tmp_path):
+    """HSLM-A6 (upper mass) on the short stiff span: a lobe at 164.52 km/h above the limit
+    (3.63 m/s2, every 0.02 km/h) that the 1 km/h grid reads at 3.09 m/s2 (165 km/h), 14.8 %
+    low: below a fixed 10 % window's floor (3.15), where the scan's largest is elsewhere
+    (6.8 m/s2), so a 10 % window passed it, a permissible speed above a failing lobe. The
+    window of the deck's damping (rules.speed_window: 2 x lobe_shortfall, 29 % there)
+    searches it."""
+    from trainbridge.eurocode.jobs import peak_search, statics, variant_deck
+
+    check = _short_stiff_span(tmp_path)
+    deck, train = variant_deck(check, "upper"), check.train("hslm-a6")
+    static = statics(check.bridge("upper"), train, check)
+    limit = check.national_annex.deck_acceleration_limit[check.track]
+    options = dict(dt=check.dt, recursion=rules.CHECK_RECURSION,
+                   crossings=rules.CHECK_CROSSINGS)  # fmt: skip
+    scan = kmh_to_ms(check.speeds(check.bridge("upper"), train, "moving"))
+    dense = np.arange(164.0, 165.2 + 1e-9, 0.02)
+    truth = moving_sweep(deck, train, kmh_to_ms(dense), **options)["a_deck_max"].max()
+    assert truth > limit
+
+    def near(out):
+        kmh = out["speed"] * 3.6
+        return out["a_deck_max"][(kmh > 163.0) & (kmh < 167.0)].max()
+
+    fixed = (lambda out, _v: rules.peak_targets(out, rules.SPEED_REFINE_WINDOW, limit), 3)
+    old = moving_sweep(deck, train, scan, peaks=fixed, **options)
+    assert near(old) < (1 - rules.SPEED_REFINE_WINDOW) * limit < old["a_deck_max"].max()
+    new = moving_sweep(deck, train, scan, peaks=peak_search(check, "upper", static), **options)
+    assert near(new) >= max(limit, 0.995 * truth)  # the lobe found: a FAIL at 164.5 km/h
+    # the grid's shortfall there lies inside the window of that speed
+    short = 1.0 - near(old) / truth
+    assert short > 0.14
+    assert short < rules.speed_window(np.arange(144.0, 301.0), 0.005)[165 - 144]
+
+
+def test_speed_window_and_levels_follow_the_damping_and_the_speed():
+    v = np.arange(144.0, 301.0)  # a check's grid, km/h
+    # the bound: 1 - 1/sqrt(1 + (offset / (zeta v))^2), 1 - 1/sqrt(2) at offset zeta v
+    assert rules.lobe_shortfall(0.8, 160.0, 0.005) == pytest.approx(1 - 2**-0.5)
+    low, high = rules.speed_window(v, 0.005), rules.speed_window(v, 0.02)
+    assert np.all(high == rules.SPEED_REFINE_WINDOW)  # wide lobes: the fixed window
+    assert low[0] == pytest.approx(2 * rules.lobe_shortfall(0.5, 144.0, 0.005))  # 36 %
+    assert np.all(np.diff(low) <= 0) and low[-1] >= rules.SPEED_REFINE_WINDOW
+    levels = rules.speed_levels(v, np.full(v.size, 0.5), 0.005)
+    assert levels[0] == 4 and levels[-1] == 3 and np.all(np.diff(levels) <= 0)
+
+    # after them, the climb's end lies within 1/2^(levels+1) km/h of the lobe's top, read
+    # at most SPEED_RESIDUAL low by twice the bound; one halving fewer would not be
+    def residual(k):
+        return rules.LOBE_MARGIN * rules.lobe_shortfall(0.5 / 2.0**k, v, 0.005)
+
+    assert np.all(residual(levels) <= rules.SPEED_RESIDUAL)
+    deeper = levels > rules.SPEED_REFINE_LEVELS
+    assert deeper.any() and np.all(residual(levels - 1)[deeper] > rules.SPEED_RESIDUAL)
+    assert rules.speed_levels(np.array([40.0]), np.array([0.5]), 0.005)[0] == 6  # the most
+    assert np.all(rules.speed_levels(v, np.full(v.size, 0.5), 0.02) == 3)

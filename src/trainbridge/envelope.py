@@ -383,9 +383,11 @@ REFINE_STEPS = 4
 REFINE_LEVELS = 3
 #: moving_sweep's refine: (limit in m s-2, window share), or refine(out, step) -> speeds
 Refine = tuple[float, float] | Callable[[dict[str, np.ndarray], float], np.ndarray]
-#: moving_sweep's peaks: (targets, levels), targets(out) -> (values (speeds, targets),
-#: floors (targets,)), each peak searched by halving `levels` times
-Peaks = tuple[Callable[[dict[str, np.ndarray]], tuple[np.ndarray, np.ndarray]], int]
+#: moving_sweep's peaks: (targets, levels), targets(out, speeds) -> (values (speeds,
+#: targets), floors (targets,) or per speed (speeds, targets)); each peak searched by
+#: halving `levels` times, or levels(speeds, half steps) -> per climb from those speeds
+Peaks = tuple[Callable[[dict[str, np.ndarray], np.ndarray], tuple[np.ndarray, np.ndarray]],
+              int | Callable[[np.ndarray, np.ndarray], np.ndarray]]  # fmt: skip
 
 
 def moving_sweep(
@@ -419,11 +421,12 @@ def moving_sweep(
     they decide at the finer step.
 
     peaks: the speeds searched between those given (a check's: jobs.peak_search,
-    rules.peak_targets), (targets, levels): targets(out) gives values (speeds, targets) and
-    a floor per target; every local maximum of a target over the speeds at or above its
-    floor is climbed by halving (its better neighbour at +-1/2 of the speeds' step, then
-    +-1/4, `levels` times, within the speeds' range), and the best speed each climb ends
-    on is added (the
+    rules.peak_targets), (targets, levels): targets(out, speeds) gives values (speeds,
+    targets) and a floor per target (or per speed and target); every local maximum of a
+    target over the speeds at or above its floor is climbed by halving (its better
+    neighbour at +-1/2 of the speeds' step, then +-1/4, `levels` times, or levels(speeds,
+    half steps) times for the climbs from those speeds, within the speeds' range), and the
+    best speed each climb ends on is added (the
     probes on the way are not kept): `speed` (m/s) gives the speeds of the output, sorted,
     `peak_speed` (bool) the ones added, `peak_probes` the passages the search ran. Then
     the refine."""
@@ -555,42 +558,49 @@ def _climb_peaks(speeds: np.ndarray, raw: list[np.ndarray], run: Callable, colle
     order = np.argsort(speeds)
     speeds, raw = speeds[order], [r[order] for r in raw]
     targets, levels = peaks
-    values, floors = targets(collect(raw))
+    values, floors = targets(collect(raw), speeds)
     values = np.asarray(values, float)
     lo, hi = speeds[0], speeds[-1]
-    climbs = []  # [target, speed, value, half step]
+    climbs = []  # [target, speed, value, half step, halvings left]
     finite = np.where(np.isfinite(values), values, -np.inf)
     left = np.vstack([np.full((1, values.shape[1]), -np.inf), finite[:-1]])
     right = np.vstack([finite[1:], np.full((1, values.shape[1]), -np.inf)])
     gaps = np.diff(speeds)
     tops = (finite >= left) & (finite >= right) & (finite > 0.0)
-    tops &= finite >= np.asarray(floors, float)[None, :]
+    floors = np.asarray(floors, float)
+    tops &= finite >= (floors if floors.ndim == 2 else floors[None, :])
     for i, t in zip(*np.nonzero(tops), strict=True):
         gap = min(gaps[i - 1] if i > 0 else np.inf, gaps[i] if i < gaps.size else np.inf)
         if np.isfinite(gap):
-            climbs.append([int(t), float(speeds[i]), float(finite[i, t]), 0.5 * gap])
+            climbs.append([int(t), float(speeds[i]), float(finite[i, t]), 0.5 * gap, 0])
     if not climbs:
         return speeds, raw, np.zeros(speeds.shape, dtype=bool), 0
+    starts = np.array([[c[1], c[3]] for c in climbs])
+    counts = levels(starts[:, 0], starts[:, 1]) if callable(levels) else np.full(
+        len(climbs), levels)  # fmt: skip
+    for c, n in zip(climbs, np.asarray(counts, int), strict=True):
+        c[4] = int(n)
     key = {round(float(v), 9): None for v in speeds}  # speed -> (level, row) of a probe
     probes: list[tuple[list[np.ndarray], np.ndarray]] = []
-    for _ in range(levels):
-        new = sorted({round(c[1] + d * c[3], 9) for c in climbs for d in (-1.0, 1.0)
+    for _ in range(max(c[4] for c in climbs)):
+        climbs_on = [c for c in climbs if c[4] > 0]
+        new = sorted({round(c[1] + d * c[3], 9) for c in climbs_on for d in (-1.0, 1.0)
                       if lo <= c[1] + d * c[3] <= hi} - key.keys())  # fmt: skip
         if new:
             part = run(np.array(new))
-            part_values = np.asarray(targets(collect(part))[0], float)
+            part_values = np.asarray(targets(collect(part), np.array(new))[0], float)
             for j, v in enumerate(new):
                 key[v] = (len(probes), j)
             probes.append((part, part_values))
-        for c in climbs:
-            t, best, _, half = c
+        for c in climbs_on:
+            t, best, _, half, _ = c
             for d in (-1.0, 1.0):
                 at = key.get(round(best + d * half, 9))
                 if at is not None:  # a probe (a speed given is where the climb started)
                     got = probes[at[0]][1][at[1], t]
                     if np.isfinite(got) and got > c[2]:
                         c[1], c[2] = round(best + d * half, 9), float(got)
-            c[3] = 0.5 * half
+            c[3], c[4] = 0.5 * half, c[4] - 1
     ends = sorted({c[1] for c in climbs if key.get(round(c[1], 9)) is not None})
     n_probes = sum(part[1].shape[0] for part in probes)
     if not ends:

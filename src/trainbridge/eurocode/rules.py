@@ -646,18 +646,75 @@ def _criteria(out: dict[str, np.ndarray], deck_limit: float | None,
 
 #: A check's moving loads run every 1 km/h (checkfile.MOVING_STEP); around each peak of
 #: that grid which could decide something, read up to this share low, the speed is searched
-#: further (peak_targets, envelope.moving_sweep's peaks): more than twice the largest
-#: shortfall of the 1 km/h grid against 0.1 km/h measured on the example line's deck
-#: acceleration (3.8 % low on a 35 m span of zeta 0.5 %, B0002 with HSLM-A1 near 189.5 km/h:
-#: a resonance lobe is a few km/h wide where the damping is low; benchmarks/bench_speed_grid.py)
+#: further (peak_targets, envelope.moving_sweep's peaks): at least this share, more than
+#: twice the largest shortfall of the 1 km/h grid against 0.1 km/h measured on the example
+#: line's deck acceleration (3.8 % low on a 35 m span of zeta 0.5 %, B0002 with HSLM-A1 near
+#: 189.5 km/h; benchmarks/bench_speed_grid.py); more where a lobe can be sharper
+#: (speed_window)
 SPEED_REFINE_WINDOW = 0.1
-#: ... by halving: the peak's neighbours at +-1/2, then +-1/4, +-1/8 of the grid's step
+#: ... by halving: the peak's neighbours at +-1/2, then +-1/4, +-1/8 of the grid's step, at
+#: least; more where a lobe is sharp (speed_levels), up to SPEED_REFINE_MAX_LEVELS (1/128)
 SPEED_REFINE_LEVELS = 3
+SPEED_REFINE_MAX_LEVELS = 6
+#: the window and the halvings take LOBE_MARGIN x lobe_shortfall: the bound measured up to
+#: 1.023 x on 23,285 grid peaks of decks built to break it (6 to 40 m, zeta 0.5 to 1 %)
+LOBE_MARGIN = 2.0
+#: the halvings go on until LOBE_MARGIN x lobe_shortfall at the last half step is at most
+#: this share (half the 0.5 % accuracy bar of the deck acceleration and the section forces)
+SPEED_RESIDUAL = 0.0025
+
+
+def lobe_shortfall(offset: np.ndarray | float, speed: np.ndarray | float,
+                   zeta: float) -> np.ndarray:  # fmt: skip
+    """How far below its top (a share) a resonance lobe is read at `offset` from it in speed
+    (the same units as `speed`, the lobe's): 1 - 1 / sqrt(1 + (offset / (zeta speed))^2).
+    A mode of damping ratio zeta excited in resonance by a train at speed v (a harmonic of
+    v / D at f_n) is detuned by delta = offset / v, and near resonance its steady-state
+    amplitude goes as 1 / sqrt(delta^2 + zeta^2): this is the sharpest lobe a mode of that
+    damping gives (a finite train's is wider, having had no time to build up). A grid's
+    local maximum lies within half its step of the lobe's top. Measured against every
+    0.05 km/h on decks built to break it (benchmarks/bench_speed_grid.py --step 0.05): the
+    grid's shortfall up to 1.023 x this at its half step."""
+    ratio = np.asarray(offset, float) / (zeta * np.asarray(speed, float))
+    return 1.0 - 1.0 / np.sqrt(1.0 + ratio**2)
+
+
+def grid_steps(speeds: np.ndarray) -> np.ndarray:
+    """Per speed of a grid (sorted), its step: the larger gap to a neighbour (the top of a
+    lobe whose grid maximum is that speed lies within half of it)."""
+    speeds = np.asarray(speeds, float)
+    if speeds.size < 2:
+        return np.zeros(speeds.shape)
+    gaps = np.diff(speeds)
+    return np.maximum(np.r_[gaps[:1], gaps], np.r_[gaps, gaps[-1:]])
+
+
+def speed_window(speeds: np.ndarray, zeta: float) -> np.ndarray:
+    """Per speed of a check's grid (sorted, any units), how far low (a share) its peaks
+    could be read (peak_targets' window): the larger of SPEED_REFINE_WINDOW and LOBE_MARGIN
+    x lobe_shortfall at half the grid's step, for the deck's smallest modal damping ratio
+    zeta. Errs on the side of searching more (the sharpest lobe the damping allows)."""
+    speeds = np.asarray(speeds, float)
+    bound = LOBE_MARGIN * lobe_shortfall(0.5 * grid_steps(speeds), speeds, zeta)
+    return np.minimum(1.0, np.maximum(SPEED_REFINE_WINDOW, bound))
+
+
+def speed_levels(speeds: np.ndarray, half_steps: np.ndarray, zeta: float) -> np.ndarray:
+    """How many halvings a climb from `speeds` with first half steps `half_steps` (the same
+    units) takes: the fewest, from SPEED_REFINE_LEVELS to SPEED_REFINE_MAX_LEVELS, after
+    which LOBE_MARGIN x lobe_shortfall at the last half step (the climb ends within it of a
+    lobe's top) is at most SPEED_RESIDUAL."""
+    speeds, half = np.asarray(speeds, float), np.asarray(half_steps, float)
+    levels = np.full(speeds.shape, SPEED_REFINE_MAX_LEVELS, dtype=int)
+    for k in range(SPEED_REFINE_MAX_LEVELS, SPEED_REFINE_LEVELS - 1, -1):
+        short = LOBE_MARGIN * lobe_shortfall(half / 2.0**k, speeds, zeta)  # within half / 2^k
+        levels = np.where(short <= SPEED_RESIDUAL, k, levels)
+    return levels
 
 
 def peak_targets(
     out: dict[str, np.ndarray],
-    window: float = SPEED_REFINE_WINDOW,
+    window: float | np.ndarray = SPEED_REFINE_WINDOW,
     deck_limit: float | None = None,
     references: dict[str, np.ndarray] | None = None,
     share_pp: float = 0.0,
@@ -673,8 +730,11 @@ def peak_targets(
     verdict at each speed (a peak that could reach the limit, or is the criterion's value);
     (1 - window) x the larger of the train's largest and the reference for a design value
     (decisive_passages); (1 - window) x the largest for u_max (the displacement's design
-    value and phi'_dyn), and for the deck acceleration where no limit is given."""
-    low = 1.0 - window
+    value and phi'_dyn), and for the deck acceleration where no limit is given. A window
+    per speed (speeds,), speed_window's, gives floors per speed (speeds, targets)."""
+    low = 1.0 - np.asarray(window, float)
+    if low.ndim:  # per speed
+        low = low[:, None]
     columns, floors = [], []
     if deck_limit is None:  # no limit given: the deck acceleration's largest
         deck_limit = math.inf
@@ -687,7 +747,7 @@ def peak_targets(
     u = np.asarray(out["u_max"], float).reshape(-1, 1)
     columns.append(u)
     floors.append(low * _largest(u))
-    return np.concatenate(columns, axis=1), np.concatenate(floors)
+    return np.concatenate(columns, axis=1), np.concatenate(floors, axis=-1)
 
 
 def sampling_shortfall(samples: float) -> tuple[float, float, float]:
