@@ -83,8 +83,7 @@ def peaks(check) -> dict[str, float]:
     (the fast path, every mode to f_max, the deck maximum) and by each estimate, with the
     train and variant of the time integration's."""
     from trainbridge.envelope import envelope_record
-    from trainbridge.eurocode import firstpass
-    from trainbridge.eurocode.rules import CHECK_RECURSION, SPEED_REFINE_LEVELS, peak_targets
+    from trainbridge.eurocode import firstpass, rules
     from trainbridge.eurocode.verdicts import _worst, at_design_speeds
     from trainbridge.io import to_dataset
 
@@ -93,12 +92,17 @@ def peaks(check) -> dict[str, float]:
     for variant in check.variants:
         bridge = check.bridge(variant)
         speeds = check.speeds(bridge, trains[0][1], "moving")
-        # as a check reads its largest: the peaks searched between the speeds, and those
-        # within the refinement's window of the train's largest run at finer steps
+        zeta = float(bridge.basis(bridge.default_n_modes()).zeta.min())
+        # as a check reads its largest: the peaks searched between the speeds (the window
+        # and the halvings of the deck's damping), and those within the refinement's window
+        # of the train's largest run at finer steps
+        search = (lambda out, v, z=zeta: rules.peak_targets(out, rules.speed_window(v, z)),
+                  lambda v, half, z=zeta: rules.speed_levels(v, half, z))  # fmt: skip
         ds = to_dataset(envelope_record(bridge, [t for _, t in trains], speeds,
                                         sections=False, threads=2, dt=check.dt,
-                                        recursion=CHECK_RECURSION, refine=_near_largest(check),
-                                        peaks=(peak_targets, SPEED_REFINE_LEVELS)))  # fmt: skip
+                                        recursion=rules.CHECK_RECURSION,
+                                        refine=_near_largest(check),
+                                        peaks=search))  # fmt: skip
         for t, (label, _) in enumerate(trains):
             envelopes[(variant, label)] = ds.isel(train=[t]).assign_coords(train=[label])
     limit = {"limit": 1.0}

@@ -45,8 +45,9 @@ ASSUMPTIONS = (
     "up to f_max = max(30 Hz, 1.5 f1, f3), low-pass filtered with a gain >= 0.99 to f_max "
     "(EN 1990 A2.4.4.2.1(4)P)",
     "moving loads as EN 1991-2 prescribes: speeds every 1 km/h from 40 m/s to 1.2 x the line "
-    "speed, and between them down to 1/8 km/h near each peak that could decide a verdict or "
-    "a design value (6.4.6.2: smaller steps near resonance; the steps are the tool's choice); "
+    "speed, and between them down to 1/8 km/h (1/64 where the damping allows a sharper "
+    "lobe) near each peak that could decide a verdict or a design value (6.4.6.2: smaller "
+    "steps near resonance; the steps are the tool's choice); "
     "a vehicle model every 5 km/h, every 1 km/h near resonance",
     "design values by eqs. (6.15)/(6.16) against Phi x alpha x LM71, or SW/0 on a continuous "
     "deck where larger (6.3.3); effects of both signs; a reversed effect that the "
