@@ -267,11 +267,12 @@ class Check:
     def speed_steps(self) -> str:
         """How the speeds were chosen, in words (the summary and the report)."""
         text = (f"every {MOVING_STEP:g} km/h for the moving loads, and between those speeds "
-                f"near each peak that could decide a verdict or a design value (within "
-                f"{100 * eurocode.SPEED_REFINE_WINDOW:g} % of its limit, its largest or its "
-                f"reference, or {eurocode.LOBE_MARGIN:g} x the most a resonance lobe of the "
-                "deck's smallest damping ratio can be read low between the speeds, where "
-                f"more), by halving down to 1/{2 ** eurocode.SPEED_REFINE_LEVELS:g} of that "
+                f"near each peak that could decide a verdict or a design value (within the "
+                f"larger of {100 * eurocode.SPEED_REFINE_WINDOW:g} % and "
+                f"{eurocode.LOBE_MARGIN:g} x the most a resonance lobe of the deck's smallest "
+                "damping ratio can be read low between the speeds, below its limit, its "
+                "largest or its reference), by halving down to "
+                f"1/{2 ** eurocode.SPEED_REFINE_LEVELS:g} of that "
                 f"step, or to 1/{2 ** eurocode.SPEED_REFINE_MAX_LEVELS:g} where such a lobe "
                 "is sharper")  # fmt: skip
         if self.vehicle_model:
