@@ -54,8 +54,13 @@ def test_a_span_outside_figure_6_10_is_not_decided():
 
 def test_every_mass_variant_must_lie_within_the_limits():
     """n0 of the lower mass above the upper limit decides, though the upper mass is inside."""
-    got, _ = eurocode.dynamic_analysis_decision(160.0, [10.5, 9.5], 20.0, True)
+    got, reason = eurocode.dynamic_analysis_decision(160.0, [10.5, 9.5], 20.0, True)
     assert got is True
+    # the reason names which n0 lies outside, not the range as if all did (9.83 Hz at 20 m)
+    assert reason.startswith("n0 = 9.5 to 10.5 Hz over the mass variants, 10.5 Hz above "
+                             "the upper limit (Figure 6.10 at L = 20 m: ")  # fmt: skip
+    _, one = eurocode.dynamic_analysis_decision(160.0, [10.5], 20.0, True)
+    assert one.startswith("n0 = 10.5 Hz is above the upper limit")
 
 
 @pytest.mark.parametrize(("speeds", "passes", "factor", "want"), [

@@ -328,14 +328,23 @@ def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], le
     except InputError:
         return None, (f"L = {length:g} m is outside Figure 6.10 (4 m to 100 m): the flowchart "
                       "cannot be followed; a dynamic analysis is the safe answer")  # fmt: skip
-    shown = " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in freqs}))
+    distinct = sorted({round(f, 6) for f in freqs})
+    shown = " to ".join(f"{f:.3g}" for f in distinct)
     limits = f"Figure 6.10 at L = {length:g} m: {lower:.3g} to {upper:.3g} Hz"
+
+    def outside(side: list[float]) -> str:  # which n0 (of the mass variants) lie outside
+        if len(distinct) == 1:
+            return f"n0 = {shown} Hz is"
+        part = " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in side}))
+        return f"n0 = {shown} Hz over the mass variants, {part} Hz"
+
     if max(freqs) > upper:
-        return True, (f"n0 = {shown} Hz is above the upper limit ({limits}): required, Figure "
-                      "6.9 note (7)")  # fmt: skip
+        return True, (f"{outside([f for f in freqs if f > upper])} above the upper limit "
+                      f"({limits}): required, Figure 6.9 note (7)")  # fmt: skip
     if min(freqs) < lower:
-        return True, (f"n0 = {shown} Hz is below the lower limit ({limits}): outside the "
-                      "limits, required (6.4.4, Figure 6.9)")  # fmt: skip
+        return True, (f"{outside([f for f in freqs if f < lower])} below the lower limit "
+                      f"({limits}): outside the limits, required (6.4.4, Figure "
+                      "6.9)")  # fmt: skip
     if line_speed_kmh <= STATIC_SPEED_LIMIT and not simply_supported:
         return True, (f"line speed {line_speed_kmh:g} km/h <= {STATIC_SPEED_LIMIT:g} km/h and "
                       f"n0 = {shown} Hz within the limits ({limits}, L read as L_Phi), but a "
