@@ -96,13 +96,11 @@ def peaks(check) -> dict[str, float]:
         # as a check reads its largest: the peaks searched between the speeds (the window
         # and the halvings of the deck's damping), and those within the refinement's window
         # of the train's largest run at finer steps
-        search = (lambda out, v, z=zeta: rules.peak_targets(out, rules.speed_window(v, z)),
-                  lambda v, half, z=zeta: rules.speed_levels(v, half, z))  # fmt: skip
         ds = to_dataset(envelope_record(bridge, [t for _, t in trains], speeds,
                                         sections=False, threads=2, dt=check.dt,
                                         recursion=rules.CHECK_RECURSION,
                                         refine=_near_largest(check),
-                                        peaks=search))  # fmt: skip
+                                        peaks=rules.speed_search(zeta)))  # fmt: skip
         for t, (label, _) in enumerate(trains):
             envelopes[(variant, label)] = ds.isel(train=[t]).assign_coords(train=[label])
     limit = {"limit": 1.0}

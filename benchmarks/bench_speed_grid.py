@@ -101,6 +101,7 @@ def bridge_shortfalls(bid: str, line_path: str, results: str, step: float = STEP
             vals = np.asarray(targets(got, every)[0], float)
             on_grid = np.isin(every, np.round(speeds[~found], 6))
             on_env = np.isin(every, mine)
+            steps = rules.grid_steps(speeds[grid])
             for i, t in zip(*np.nonzero(searched | unsearched), strict=True):
                 centre = speeds[grid][i]
                 window = np.abs(every - centre) <= SPAN + 1e-9
@@ -112,9 +113,8 @@ def bridge_shortfalls(bid: str, line_path: str, results: str, step: float = STEP
                         left_best = max(left_best, truth / threshold[t])
                     continue
                 n_peaks += 1
-                gap = rules.grid_steps(speeds[grid])[i]
                 short = 1.0 - vals[window & on_grid, t].max() / truth
-                bound = max(bound, short / rules.lobe_shortfall(0.5 * gap, centre, zeta))
+                bound = max(bound, short / rules.lobe_shortfall(0.5 * steps[i], centre, zeta))
                 for k, part in ((0, on_grid), (1, on_env)):
                     read = vals[window & part, t].max()
                     err = 100 * (read / truth - 1)

@@ -169,21 +169,14 @@ def peak_search(check: Check, variant: str, static: dict[str, float]):
     """Where a check searches the speed between its grid's (envelope.moving_sweep's peaks):
     rules.peak_targets with what `decisive` judges (the deck acceleration's limit, the
     design values' references, phi'', the twist's and the uplift's limits), within
-    rules.speed_window of each speed and by rules.speed_levels halvings, both for the
-    smallest modal damping ratio of the variant's moving-load deck (every track's)."""
+    rules.speed_window of each speed and by rules.speed_levels halvings (rules.speed_search),
+    both for the smallest modal damping ratio of the variant's moving-load deck (every
+    track's)."""
     share_pp, references, limit, twist, uplift = _decision_inputs(check, variant, static)
     deck = variant_deck(check, variant)
     zeta = min(float(np.min(d.basis.zeta)) for d in (deck if isinstance(deck, tuple)
                                                      else (deck,)))  # fmt: skip
-
-    def targets(out: dict[str, np.ndarray], speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return eurocode.peak_targets(out, eurocode.speed_window(speeds, zeta), limit,
-                                     references, share_pp, twist, uplift)  # fmt: skip
-
-    def levels(speeds: np.ndarray, half_steps: np.ndarray) -> np.ndarray:
-        return eurocode.speed_levels(speeds, half_steps, zeta)
-
-    return targets, levels
+    return eurocode.speed_search(zeta, limit, references, share_pp, twist, uplift)
 
 
 def _decision_inputs(check: Check, variant: str, static: dict[str, float]) -> tuple:

@@ -328,15 +328,13 @@ def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], le
     except InputError:
         return None, (f"L = {length:g} m is outside Figure 6.10 (4 m to 100 m): the flowchart "
                       "cannot be followed; a dynamic analysis is the safe answer")  # fmt: skip
-    distinct = sorted({round(f, 6) for f in freqs})
-    shown = " to ".join(f"{f:.3g}" for f in distinct)
+    shown = _frequencies(freqs)
     limits = f"Figure 6.10 at L = {length:g} m: {lower:.3g} to {upper:.3g} Hz"
 
     def outside(side: list[float]) -> str:  # which n0 (of the mass variants) lie outside
-        if len(distinct) == 1:
+        if " to " not in shown:
             return f"n0 = {shown} Hz is"
-        part = " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in side}))
-        return f"n0 = {shown} Hz over the mass variants, {part} Hz"
+        return f"n0 = {shown} Hz over the mass variants, {_frequencies(side)} Hz"
 
     if max(freqs) > upper:
         return True, (f"{outside([f for f in freqs if f > upper])} above the upper limit "
@@ -362,7 +360,7 @@ def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], le
                        "Figure 6.9 note (6); the dynamic analysis below is for "
                        "information")  # fmt: skip
     if n_torsion:
-        torsion = " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in n_torsion}))
+        torsion = _frequencies(n_torsion)
         ratios = sorted({round(t / f, 2) for t, f in zip(n_torsion, freqs, strict=True)})
         return True, (
             f"line speed {line_speed_kmh:g} km/h > {STATIC_SPEED_LIMIT:g} km/h, n0 = "
@@ -376,6 +374,11 @@ def dynamic_analysis_decision(line_speed_kmh: float, n0: float | list[float], le
                   f"{shown} Hz within the limits ({limits}): Figure 6.9 then asks for the "
                   "first torsional frequency and Annex F's (v / n0)_lim, which this tool does "
                   "not evaluate: taken as required (the safe side)")  # fmt: skip
+
+
+def _frequencies(freqs: list[float]) -> str:
+    """Frequencies (Hz) of the mass variants in words: 'a' or 'a to b' (3 digits)."""
+    return " to ".join(f"{f:.3g}" for f in sorted({round(f, 6) for f in freqs}))
 
 
 def exempt_up_to(n0: float | list[float], length: float, simply_supported: bool,
@@ -719,6 +722,28 @@ def speed_levels(speeds: np.ndarray, half_steps: np.ndarray, zeta: float) -> np.
         short = LOBE_MARGIN * lobe_shortfall(half / 2.0**k, speeds, zeta)  # within half / 2^k
         levels = np.where(short <= SPEED_RESIDUAL, k, levels)
     return levels
+
+
+def speed_search(
+    zeta: float,
+    deck_limit: float | None = None,
+    references: dict[str, np.ndarray] | None = None,
+    share_pp: float = 0.0,
+    twist_limit: float | None = None,
+    uplift_limit: np.ndarray | None = None,
+) -> tuple:
+    """envelope.moving_sweep's peaks for a deck whose smallest modal damping ratio is zeta:
+    (targets, levels), peak_targets with the criteria given (decisive_passages' arguments)
+    within speed_window of each speed, each climb speed_levels halvings."""
+
+    def targets(out: dict[str, np.ndarray], speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return peak_targets(out, speed_window(speeds, zeta), deck_limit, references, share_pp,
+                            twist_limit, uplift_limit)  # fmt: skip
+
+    def levels(speeds: np.ndarray, half_steps: np.ndarray) -> np.ndarray:
+        return speed_levels(speeds, half_steps, zeta)
+
+    return targets, levels
 
 
 def peak_targets(
