@@ -357,6 +357,62 @@ def test_an_exempt_span_warns_what_its_analysis_found(tmp_path):
     assert math.isnan(eurocode.exempt_up_to([7.0], 15.0, True, exemption=False))
 
 
+def test_a_permissible_speed_by_exemption_warns_what_the_analysis_found(tmp_path):
+    """The same 15 m span checked at 250 km/h (a dynamic analysis required): its
+    permissible speed is note (6)'s 200 km/h, while its own analysis allows 131 km/h.
+    Before: only an INFO row said so ('for information'), and nothing among the warnings;
+    a line of 200 bridges had 83 such speeds. Now a WARN row per dynamic criterion that
+    allows less, with the largest value within 1.2 x 200 km/h, from the envelopes."""
+    check, envelopes, rows = _check(tmp_path, _span15(tmp_path), trains=["hslm"],
+                                    damping=None)  # fmt: skip
+    answer = checks.overall_row(rows)
+    assert answer["value"] == 200.0 and "Figure 6.9 note (6)" in answer["criterion"]
+    assert checks.decision_rows(check)[0]["criterion"].startswith("dynamic analysis required: yes")
+    warns = [r for r in rows if r["criterion"].startswith("permissible speed by exemption only")]
+    assert {r["verdict"] for r in warns} == {"WARN"} and len(warns) == 2  # a and the uplift
+    deck = next(r for r in warns if r["clause"].endswith("EN 1990 A2.4.4.2.1(4)P"))
+    # its value: the largest deck acceleration up to 240 km/h, recomputed from the envelopes
+    best = max(
+        (float(ds.a_deck_max.sel(model="moving", train=t, speed_kmh=v)), t, var, float(v))
+        for (var, t), ds in envelopes.items()
+        for v in ds.speed_kmh.values
+        if v <= 240.0 + 1e-9
+    )
+    assert (deck["value"], deck["train"], deck["variant"], deck["speed_kmh"]) == best
+    assert deck["value"] > deck["limit"] == 3.5 and deck["margin"] < 0
+    assert f"{best[0] / 3.5:.2f} x the limit" in deck["criterion"]
+    assert "up to 1.2 x 200 = 240 km/h" in deck["criterion"]
+    dynamic = next(r for r in rows if r["criterion"].startswith(
+        "maximum permissible line speed by the peak deck"))  # fmt: skip
+    assert dynamic["value"] < 200.0
+    assert f"the dynamic analysis by it allows {dynamic['value']:g} km/h" in deck["criterion"]
+    uplift = next(r for r in warns if "uplift" in r["criterion"])
+    by = next(r for r in rows if r["criterion"].startswith(
+        "maximum permissible line speed by the uplift"))  # fmt: skip
+    assert by["value"] < 200.0 and f"allows {by['value']:g} km/h" in uplift["criterion"]
+    assert checks.verdict_of(rows)["warnings"] == sum(r["verdict"] == "WARN" for r in rows)
+    # at 200 km/h the exemption's own rows say it (the same design speeds): not twice
+    _, _, rows = _check(tmp_path, _span15(tmp_path), line_speed_kmh=200, trains=["hslm"],
+                        damping=None)  # fmt: skip
+    assert [r for r in rows if r["criterion"].startswith("exempt, yet")]
+    assert not [r for r in rows if r["criterion"].startswith("permissible speed by exemption")]
+    # at 160 km/h the scan stops at 192 km/h: the row says so, not 'up to 240 km/h'
+    _, _, rows = _check(tmp_path, _span15(tmp_path), line_speed_kmh=160, trains=["hslm-a7"],
+                        damping=None)  # fmt: skip
+    (deck,) = [r for r in rows if r["criterion"].startswith("permissible speed by exemption "
+                                                            "only: peak deck")]  # fmt: skip
+    assert "up to the scan's top, 192 km/h (those up to 1.2 x 200 = 240 km/h were not " \
+        "scanned" in deck["criterion"] and deck["speed_kmh"] <= 192.0  # fmt: skip
+    # a heavy deck (40 t/m, 7 Hz, 2 %) that its analysis passes: the analysis sets the speed
+    ei = (7.0 * 2 * 15.0**2 / math.pi) ** 2 * 40000.0
+    heavy = _write(tmp_path / "heavy.yaml", {"name": "heavy", "length": 15.0,
+                                             "mass_per_length": 40000.0, "bending_stiffness": ei,
+                                             "damping_ratio": 0.02})  # fmt: skip
+    _, _, rows = _check(tmp_path, heavy, trains=["hslm-a1"], damping=None)
+    assert checks.overall_row(rows)["value"] >= 250.0
+    assert not [r for r in rows if r["criterion"].startswith("permissible speed by exemption")]
+
+
 # --- scope stated
 
 

@@ -284,8 +284,9 @@ def test_a_lines_summary_has_its_warnings_simplifications_and_set_by(tmp_path):
     c = line_counts(line, out)
     assert f"{c['passed']} of {c['bridges']} bridges pass at 250 km/h" in md
     assert f"at least today's 160 km/h: {c['allows_today']} of 2" in md
-    assert f"which asks for no dynamic analysis up to it (their dynamic analysis allows less: " \
-        f"information): {c['speed_by_figure_6_9']}" in md  # fmt: skip
+    assert "which asks for no dynamic analysis up to it (their dynamic analysis allows less: " \
+        f"a WARN row each, with what it found; read it before signing): " \
+        f"{c['speed_by_figure_6_9']}" in md  # fmt: skip
     assert c["speed_by_figure_6_9"] == sum(
         r["permissible_by"] == "EN 1991-2 Figure 6.9 note (6)" for r in out
     )

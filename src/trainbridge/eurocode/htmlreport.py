@@ -62,7 +62,7 @@ ASSUMPTIONS = (
     "the permissible line speed: 6.4.6.2 read backwards, the lowest over every judged "
     "criterion (none where L / 600 fails or LM71 lifts a bearing off)",
     "where Figure 6.9 note (6) exempts the deck, the dynamic criteria its analysis fails "
-    "are WARN rows",
+    "are WARN rows; so are those that allow less than a permissible speed note (6) sets",
 )
 #: What a deck with torsion changes of them (docs/model.md, docs/checks.md 3.9)
 TORSION_ASSUMPTIONS = (

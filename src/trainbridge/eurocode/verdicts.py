@@ -879,7 +879,8 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
     (design speeds up to 1.2 V) and, with a vehicle model, the car-body acceleration (up to
     V). Each: criterion, train, variant, v_permissible_kmh (inf: every scanned speed
     passes, scan_top_kmh / factor is a lower bound; NaN: the lowest design speed fails),
-    factor. limit_scale, by: an estimate's (a first pass) against limit_scale x the limit,
+    factor, and what it reads: quantity (the envelope's variable), model, limit (None: the
+    uplift's EQU). limit_scale, by: an estimate's (a first pass) against limit_scale x the limit,
     named in the criterion."""
     annex = check.national_annex
     criteria = [
@@ -924,12 +925,14 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
                                                 passes[keep] > 0.5, factor)  # fmt: skip
             found.append((v, train, variant))
             out.append({"criterion": criterion, "train": train, "variant": variant,
-                        "v_permissible_kmh": v, "factor": factor})  # fmt: skip
+                        "v_permissible_kmh": v, "factor": factor, "quantity": var,
+                        "model": model, "limit": limit})  # fmt: skip
         if found:
             v, train, variant = lowest_speed(found, lambda f: f[0])
             out.append({"criterion": criterion, "train": "all", "variant": "all",
                         "v_permissible_kmh": v, "factor": factor, "by_train": train,
-                        "by_variant": variant})  # fmt: skip
+                        "by_variant": variant, "quantity": var, "model": model,
+                        "limit": limit})  # fmt: skip
     return out
 
 
@@ -1127,6 +1130,7 @@ def permissible_rows(check: Check, envelopes, rows: list[dict[str, Any]],
         out.append(row)
     best = permissible_line_speed(check, rows, speeds)
     v = best["v_kmh"]
+    out = exempt_speed_rows(check, envelopes, speeds, best) + out
     out.append({"criterion": f"{PERMISSIBLE}, every criterion: {best['text']} "
                              f"({best['reason']})",
                 "clause": "EN 1991-2 6.4.6.2 (read backwards), Figure 6.9", "value": v,
@@ -1134,6 +1138,60 @@ def permissible_rows(check: Check, envelopes, rows: list[dict[str, Any]],
                 "margin": 1.0 - check.line_speed_kmh / v if v > 0 else math.nan,
                 "verdict": "INFO", "train": best["train"], "variant": best["variant"],
                 "model": "", "speed_kmh": math.nan})  # fmt: skip
+    return out
+
+
+def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
+                      best: dict[str, Any]) -> list[dict[str, Any]]:  # fmt: skip
+    """Where the permissible line speed rests on EN 1991-2 Figure 6.9 note (6) alone (the
+    dynamic analysis, run anyway, allows less: `_permissible`), a WARN row per dynamic
+    criterion that allows less than it: its largest value within the design speeds of that
+    speed (up to factor x it, the largest over trains and mass variants, with its ratio to
+    the limit, train, speed and variant; the uplift's EQU by its own permissible speed),
+    beside what that criterion allows. The code's answer stands; nobody should sign the
+    speed, or raise the line to it, without reading what the analysis found. Not repeated
+    where the check's own line speed is exempt and its design speeds reach as far
+    (`exemption_rows` says it there)."""
+    if best.get("by") != EXEMPTION:
+        return []
+    exempt = best["v_kmh"]
+    if decision(check)[0] is False and check.line_speed_kmh >= exempt - 1e-9:
+        return []
+    out = []
+    for p in speeds:
+        v = p["v_permissible_kmh"]
+        if p["train"] != "all" or v >= exempt - 1e-9:  # NaN (none) is below too
+            continue
+        name, _, qualifier = p["criterion"].partition(" (")
+        top = p["factor"] * exempt
+        allows = permissible_text(check, v, p["factor"])
+        tail = (f"the dynamic analysis by it allows {allows}; {EXEMPTION} requires no "
+                f"dynamic analysis up to {exempt:g} km/h, so the code's answer stands: read "
+                "this before signing the speed or raising the line to it")  # fmt: skip
+        clause = {"a_deck_max": DECK_CLAUSE, "car_body_acc_max": COMFORT_CLAUSE}.get(
+            p["quantity"], UPLIFT_CLAUSE)  # fmt: skip
+        row = None
+        if p["limit"] is not None:
+            row = _worst(envelopes, p["quantity"], p["model"],
+                         dict(criterion="", clause=clause, limit=p["limit"],
+                              unit="m s-2"), max_speed=top + 1e-9)  # fmt: skip
+        if row is None:  # the uplift: what its EQU allows
+            out.append({**warn_row(f"permissible speed by exemption only: {p['criterion']} "
+                                   f"allows less than {exempt:g} km/h ({p['by_train']}, "
+                                   f"mass {p['by_variant']}; {tail})"),
+                        "clause": f"{EXEMPTION}; {clause}"})  # fmt: skip
+            continue
+        ratio = row["value"] / row["limit"]
+        where = f"{row['train']}, {row['speed_kmh']:g} km/h, mass {row['variant']}"
+        scope = f"{qualifier.rstrip(')')}; " if qualifier else ""
+        reach = f"{p['factor']:g} x {exempt:g} = {top:g} km/h"
+        if check.scan_top_kmh < top - 1e-9:  # say what was computed
+            reach = (f"the scan's top, {check.scan_top_kmh:g} km/h (those up to {reach} were "
+                     "not scanned: give the check file a max_speed_kmh)")  # fmt: skip
+        out.append({**row, "verdict": "WARN", "clause": f"{EXEMPTION}; {clause}",
+                    "criterion": f"permissible speed by exemption only: {name} "
+                                 f"{ratio:.2f} x the limit ({scope}the largest within the "
+                                 f"design speeds up to {reach}: {where}; {tail})"})  # fmt: skip
     return out
 
 

@@ -250,7 +250,8 @@ def line_markdown(line: Line, rows: list[dict[str, Any]], figures: bool = True) 
         f"{c['bridges']}; at least the target {target:g} km/h: {c['allows_target']}; none "
         f"(fails at the lowest speed or L / 600): {c['no_speed']}; {STATIC_SPEED_LIMIT:g} km/h "
         "set by Figure 6.9 note (6), which asks for no dynamic analysis up to it (their "
-        f"dynamic analysis allows less: information): {c['speed_by_figure_6_9']}, of them "
+        "dynamic analysis allows less: a WARN row each, with what it found; read it before "
+        f"signing): {c['speed_by_figure_6_9']}, of them "
         f"{c['exempt_no_dynamic_speed']} while their own analysis allows no speed at all (it "
         "fails at the lowest speed scanned)",
         f"- bridges with warnings (WARN rows of their checks, or the inventory's): "
