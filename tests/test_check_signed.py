@@ -250,7 +250,10 @@ def test_a_reversal_reserve_uses_the_favourable_own_weight(tmp_path):
     if hog["verdict"] == "INFO":
         assert f"({reserve:.0f} kN m short of reversing)" in hog["criterion"]
     else:
-        assert f"REVERSES ({-reserve:.0f} kN m)" in hog["criterion"]
+        # which number is which: the value against the own weight, and what to design for
+        assert (f"REVERSES: the value (the traffic's effect) exceeds the own weight's "
+                f"{lower / 1e3:.0f} kN m by {-reserve:.0f} kN m, both unfactored; design the "
+                "section for the reversed sign with the value") in hog["criterion"]  # fmt: skip
     assert "favourable own weight (m g of the lower mass, 0.9 x" in hog["criterion"]
 
 

@@ -233,6 +233,14 @@ def test_an_exempt_span_has_one_permissible_speed_in_the_check(tmp_path, capsys)
     assert f"allows {dynamic[0]['value']:g} km/h" in answer["criterion"]
     md = (out / "summary.md").read_text()
     assert md.count("maximum permissible line speed, every criterion") == 1
+    # one f_max per mass variant, the highest the time step's (before: 2 numbers unexplained)
+    check = checks.load_check(path)
+    own = {v: check.bridge(v).cutoff_frequency for v in check.variants}
+    assert own["lower"] > own["upper"] and check.f_max == max(own.values())
+    each = ", ".join(f"{v} {f:.4g} Hz" for v, f in own.items())
+    assert f"each mass variant to its own ({each}), the highest setting the time step" in md
+    assert f"a period of f_max = {check.f_max:.4g} Hz" in md
+    assert "checked for a line speed of 200 km/h, design speeds" in md
     head = md.splitlines()[0]
     assert head.startswith("# Dynamic check 'c': **PASS**")  # L / 600 decides when exempt
     # the dynamic criteria: the deck acceleration and the two supports' uplift

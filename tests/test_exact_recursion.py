@@ -155,12 +155,14 @@ def test_a_check_runs_the_exact_recursion_with_crossings_and_says_so():
     np.testing.assert_allclose(steps, np.round(steps), atol=1e-6)
     assert not np.isin(speeds[added], speeds[~added]).any()
     assert check.speed_steps.startswith(
-        "every 1 km/h for the moving loads, and between those "
-        "speeds near each peak that could decide a verdict"
+        "every 1 km/h for the moving loads, and more speeds between those near each peak "
+        "that could decide a verdict or a design value, halving the 1 km/h step down to 1/8 "
+        "of it (to 1/64 where the deck's smallest damping ratio allows a sharper resonance "
+        "lobe)"
     )
-    assert (
-        "down to 1/8 of that step, or to 1/64 where such a lobe is sharper (EN 1991-2 "
-        "6.4.6.2" in check.speed_steps
+    assert check.speed_steps.endswith(
+        "where that is more (EN 1991-2 6.4.6.2: smaller steps near resonance; the steps are "
+        "the tool's choice)"
     )
     with_vehicles = load_check("config/checks/liu2009_34m.yaml")
     assert "every 5 km/h for vehicle model c" in with_vehicles.speed_steps

@@ -266,17 +266,18 @@ class Check:
     @property
     def speed_steps(self) -> str:
         """How the speeds were chosen, in words (the summary and the report)."""
-        text = (f"every {MOVING_STEP:g} km/h for the moving loads, and between those speeds "
-                f"near each peak that could decide a verdict or a design value (within the "
-                f"larger of {100 * eurocode.SPEED_REFINE_WINDOW:g} % and "
-                f"{eurocode.LOBE_MARGIN:g} x the most a resonance lobe of the deck's smallest "
-                "damping ratio can be read low between the speeds, below its limit, its "
-                "largest or its reference), by halving down to "
-                f"1/{2 ** eurocode.SPEED_REFINE_LEVELS:g} of that "
-                f"step, or to 1/{2 ** eurocode.SPEED_REFINE_MAX_LEVELS:g} where such a lobe "
-                "is sharper")  # fmt: skip
+        step = f"{MOVING_STEP:g} km/h"
+        text = (f"every {step} for the moving loads, and more speeds between those near each "
+                "peak that could decide a verdict or a design value, halving the "
+                f"{step} step down to 1/{2 ** eurocode.SPEED_REFINE_LEVELS:g} of it (to "
+                f"1/{2 ** eurocode.SPEED_REFINE_MAX_LEVELS:g} where the deck's smallest damping "
+                "ratio allows a sharper resonance lobe); a peak is searched where it lies "
+                f"within {100 * eurocode.SPEED_REFINE_WINDOW:g} % below its limit, its train's "
+                f"largest or its reference, or within {eurocode.LOBE_MARGIN:g} x the most such "
+                f"a lobe can be read low between speeds {step} apart, where that is "
+                "more")  # fmt: skip
         if self.vehicle_model:
-            text += (f", every {VEHICLE_STEP:g} km/h for vehicle model {self.vehicle_model} and "
+            text += (f"; every {VEHICLE_STEP:g} km/h for vehicle model {self.vehicle_model} and "
                      f"every {FINE_STEP:g} km/h within +-{100 * FINE_BAND:g} % of each "
                      "resonance speed f_n D / i")  # fmt: skip
         return text + (" (EN 1991-2 6.4.6.2: smaller steps near resonance; the steps are the "

@@ -184,7 +184,7 @@ def check_inputs(check: Check) -> list[tuple[str, str]]:
                      if check.irregularity else "smooth rails")),
         ("axle loads", check.load_distribution.describe() if check.load_distribution
          else "point forces"),
-        ("line speed", f"{check.line_speed_kmh:g} km/h; design speeds "
+        ("line speed checked", f"{check.line_speed_kmh:g} km/h; design speeds "
                        f"{check.national_annex.lowest_speed_kmh:g} to "
                        f"{check.design_speed_kmh:g} km/h"
                        + (f", scanned to {check.scan_top_kmh:g} km/h"

@@ -89,10 +89,11 @@ def summary_markdown(check: Check, rows: list[dict[str, Any]], bridge: BridgeBas
         *([check.description.strip(), ""] if check.description.strip() else []),
         f"- bridge: `{check.bridge_file}` ({bridge.describe()}), f1 = {bridge.f1:.3f} Hz, "
         f"deck acceleration up to f_max = {bridge.cutoff_frequency:.4g} Hz = max(30 Hz, "
-        f"1.5 f1, f3) (EN 1990 A2.4.4.2.1(4)P), filter gain >= 0.99 to f_max" + _range_note(check),
+        f"1.5 f1, f3) (EN 1990 A2.4.4.2.1(4)P){_f_max_note(check)}, filter gain >= 0.99 to "
+        "f_max" + _range_note(check),
         f"- mass variants (EN 1991-2 6.4.6.3.2): {masses}",
         f"- track: {check.track.replace('_', ' ')}, {check.track_maintenance} maintenance; "
-        f"line speed {check.line_speed_kmh:g} km/h, design speeds "
+        f"checked for a line speed of {check.line_speed_kmh:g} km/h, design speeds "
         f"{check.national_annex.lowest_speed_kmh:g} to {check.design_speed_kmh:g} km/h"
         + _scan_note(check)
         + f", {check.speed_steps}",
@@ -216,6 +217,20 @@ def permissible_csv(check: Check, speeds: list[dict[str, Any]]) -> str:
 
 #: The criterion of permissible_speed.csv's row that answers over every criterion
 OVERALL = "every criterion"
+
+
+def _f_max_note(check: Check) -> str:
+    """Each mass variant's own f_max where they differ from the nominal mass's (the
+    highest, the lightest deck's, sets the time step: Check.f_max)."""
+    nominal = check.base_bridge().cutoff_frequency
+    own = {v: check.bridge(v).cutoff_frequency for v in check.variants}
+    if all(abs(f - nominal) <= 1e-9 * nominal for f in own.values()):
+        return ""
+    each = ", ".join(f"{v} {f:.4g} Hz" for v, f in own.items())
+    return (
+        f" for the nominal mass; each mass variant to its own ({each}), the highest "
+        "setting the time step"
+    )
 
 
 def _range_note(check: Check) -> str:

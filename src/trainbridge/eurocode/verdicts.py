@@ -561,8 +561,13 @@ def section_rows(check: Check, envelopes) -> list[dict[str, Any]]:
                                         f"{u} short of reversing): for fatigue and "
                                         "decompression" if keeps else
                                         f"with the favourable own weight ({favourable['source']}) "
-                                        f"the total REVERSES ({scale * total:.0f} {u}): design "
-                                        "the section for it"),
+                                        f"the total REVERSES: the value (the traffic's "
+                                        f"effect) exceeds the own weight's "
+                                        f"{scale * abs(dead):.0f} {u} by {scale * total:.0f} "
+                                        f"{u}, both unfactored; design the section for the "
+                                        "reversed sign with the value, the own weight "
+                                        "favourable, in the designer's EN 1990 combination "
+                                        "(A2.3.1, Table A2.4(B), STR)"),
                            clause=clause, limit=math.nan, unit=unit)  # fmt: skip
                 rows.append({**_row(row, value, variant, train,
                                     "moving" if variant else "static", speed, True),
