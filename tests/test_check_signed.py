@@ -388,7 +388,7 @@ def test_a_permissible_speed_by_exemption_warns_what_the_analysis_found(tmp_path
     dynamic = next(r for r in rows if r["criterion"].startswith(
         "maximum permissible line speed by the peak deck"))  # fmt: skip
     assert dynamic["value"] < 200.0
-    assert f"the dynamic analysis by it allows {dynamic['value']:g} km/h" in deck["criterion"]
+    assert f"this criterion alone allows {dynamic['value']:g} km/h" in deck["criterion"]
     uplift = next(r for r in warns if "uplift" in r["criterion"])
     by = next(r for r in rows if r["criterion"].startswith(
         "maximum permissible line speed by the uplift"))  # fmt: skip
@@ -399,13 +399,29 @@ def test_a_permissible_speed_by_exemption_warns_what_the_analysis_found(tmp_path
                         damping=None)  # fmt: skip
     assert [r for r in rows if r["criterion"].startswith("exempt, yet")]
     assert not [r for r in rows if r["criterion"].startswith("permissible speed by exemption")]
-    # at 160 km/h the scan stops at 192 km/h: the row says so, not 'up to 240 km/h'
+    # at 160 km/h the exemption's rows read 144-192 km/h and the scan stops there: one row
+    # says that 200 km/h's design speeds were scanned in part (not the same numbers again)
     _, _, rows = _check(tmp_path, _span15(tmp_path), line_speed_kmh=160, trains=["hslm-a7"],
                         damping=None)  # fmt: skip
+    assert [r for r in rows if r["criterion"].startswith("exempt, yet")]
+    (part,) = [r for r in rows if r["criterion"].startswith("permissible speed by exemption")]
+    assert part["criterion"].startswith("permissible speed by exemption only, its design "
+                                        "speeds scanned in part: those of 200 km/h reach "
+                                        "1.2 x 200 = 240 km/h, the scan stops at 192 "
+                                        "km/h")  # fmt: skip
+    assert "give the check file max_speed_kmh: 240" in part["criterion"]
+    assert part["verdict"] == "WARN" and math.isnan(part["value"])
+    # scanned beyond the exemption's rows but short of 240 km/h: 'at least', and where
+    _, _, rows = _check(tmp_path, _span15(tmp_path), line_speed_kmh=160, trains=["hslm-a7"],
+                        damping=None, max_speed_kmh=220)  # fmt: skip
     (deck,) = [r for r in rows if r["criterion"].startswith("permissible speed by exemption "
                                                             "only: peak deck")]  # fmt: skip
-    assert "up to the scan's top, 192 km/h (those up to 1.2 x 200 = 240 km/h were not " \
-        "scanned" in deck["criterion"] and deck["speed_kmh"] <= 192.0  # fmt: skip
+    assert "peak deck acceleration at least " in deck["criterion"]
+    assert "up to the scan's top, 220 km/h (those up to 1.2 x 200 = 240 km/h were not " \
+        "scanned" in deck["criterion"] and deck["speed_kmh"] <= 220.0  # fmt: skip
+    # the permissible speed's row names no train where note (6) sets it
+    answer = checks.overall_row(rows)
+    assert (answer["train"], answer["variant"]) == ("", "")
     # a heavy deck (40 t/m, 7 Hz, 2 %) that its analysis passes: the analysis sets the speed
     ei = (7.0 * 2 * 15.0**2 / math.pi) ** 2 * 40000.0
     heavy = _write(tmp_path / "heavy.yaml", {"name": "heavy", "length": 15.0,

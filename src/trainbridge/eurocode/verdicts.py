@@ -1088,7 +1088,7 @@ def _permissible(check: Check, rows: list[dict[str, Any]],
                 "text": f"{exempt:g} km/h: by EN 1991-2 Figure 6.9 note (6), no dynamic "
                         f"analysis required up to {exempt:g} km/h",
                 "reason": f"the dynamic analysis, not required up to {exempt:g} km/h, "
-                          f"allows {dyn_text} ({by}): for information"}  # fmt: skip
+                          f"allows {dyn_text}, set by the {by}: for information"}  # fmt: skip
     value, bound = speed_bound(check, v, factor)
     reason = f"set by the {by}"
     if math.isfinite(exempt):
@@ -1141,9 +1141,17 @@ def permissible_rows(check: Check, envelopes, rows: list[dict[str, Any]],
                 "clause": "EN 1991-2 6.4.6.2 (read backwards), Figure 6.9", "value": v,
                 "limit": check.line_speed_kmh, "unit": "km h-1",
                 "margin": 1.0 - check.line_speed_kmh / v if v > 0 else math.nan,
-                "verdict": "INFO", "train": best["train"], "variant": best["variant"],
-                "model": "", "speed_kmh": math.nan})  # fmt: skip
+                "verdict": "INFO", **_set_by(best), "model": "",
+                "speed_kmh": math.nan})  # fmt: skip
     return out
+
+
+def _set_by(best: dict[str, Any]) -> dict[str, str]:
+    """The train and variant the permissible speed's row names: none where Figure 6.9
+    note (6) sets it (no train does; the criterion names the dynamic analysis's)."""
+    if best.get("by") == EXEMPTION:
+        return {"train": "", "variant": ""}
+    return {"train": best["train"], "variant": best["variant"]}
 
 
 def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
@@ -1152,27 +1160,47 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
     dynamic analysis, run anyway, allows less: `_permissible`), a WARN row per dynamic
     criterion that allows less than it: its largest value within the design speeds of that
     speed (up to factor x it, the largest over trains and mass variants, with its ratio to
-    the limit, train, speed and variant; the uplift's EQU by its own permissible speed),
-    beside what that criterion allows. The code's answer stands; nobody should sign the
-    speed, or raise the line to it, without reading what the analysis found. Not repeated
-    where the check's own line speed is exempt and its design speeds reach as far
-    (`exemption_rows` says it there)."""
+    the limit, train, speed and variant; 'at least' where the scan stops below; the
+    uplift's EQU by its own permissible speed), beside what that criterion allows. The
+    code's answer stands; nobody should sign the speed, or raise the line to it, without
+    reading what the analysis found. Where the check's own line speed is exempt
+    (`exemption_rows` then say what the analysis found at its design speeds): nothing where
+    those reach as far, and one row where the scan went no further than them but stops
+    below that speed's design speeds."""
     if best.get("by") != EXEMPTION:
         return []
     exempt = best["v_kmh"]
-    if decision(check)[0] is False and check.line_speed_kmh >= exempt - 1e-9:
+    # the criteria that allow less (NaN, none, among them)
+    short = [p for p in speeds if p["train"] == "all"
+             and not p["v_permissible_kmh"] >= exempt - 1e-9]  # fmt: skip
+    if not short:
         return []
+    factor = check.national_annex.speed_factor
+    reach = f"{factor:g} x {exempt:g} = {factor * exempt:g} km/h"
+    stands = (f"{EXEMPTION} requires no dynamic analysis up to {exempt:g} km/h, so the "
+              "code's answer stands")  # fmt: skip
+    if decision(check)[0] is False:  # exemption_rows read the check's own design speeds
+        if check.design_speed_kmh >= factor * exempt - 1e-9:
+            return []
+        if check.scan_top_kmh <= check.design_speed_kmh + 1e-9:  # and nothing beyond them
+            lowest = lowest_speed(short)
+            allows = permissible_text(check, lowest["v_permissible_kmh"], lowest["factor"])
+            return [{**warn_row(
+                f"permissible speed by exemption only, its design speeds scanned in part: "
+                f"those of {exempt:g} km/h reach {reach}, the scan stops at "
+                f"{check.scan_top_kmh:g} km/h (the "
+                "rows 'exempt, yet the dynamic analysis fails' above say what it found "
+                f"there; the {lowest['criterion']} alone allows {allows}); {stands}: give "
+                f"the check file max_speed_kmh: {factor * exempt:g} and read what the rest "
+                "finds before signing the speed or raising the line to it"),
+                "clause": f"{EXEMPTION}; EN 1991-2 6.4.6.2(2)"}]  # fmt: skip
     out = []
-    for p in speeds:
-        v = p["v_permissible_kmh"]
-        if p["train"] != "all" or v >= exempt - 1e-9:  # NaN (none) is below too
-            continue
+    for p in short:
         name, _, qualifier = p["criterion"].partition(" (")
         top = p["factor"] * exempt
-        allows = permissible_text(check, v, p["factor"])
-        tail = (f"the dynamic analysis by it allows {allows}; {EXEMPTION} requires no "
-                f"dynamic analysis up to {exempt:g} km/h, so the code's answer stands: read "
-                "this before signing the speed or raising the line to it")  # fmt: skip
+        allows = permissible_text(check, p["v_permissible_kmh"], p["factor"])
+        tail = (f"this criterion alone allows {allows}; {stands}: read this before signing "
+                "the speed or raising the line to it")  # fmt: skip
         clause = {"a_deck_max": DECK_CLAUSE, "car_body_acc_max": COMFORT_CLAUSE}.get(
             p["quantity"], UPLIFT_CLAUSE)  # fmt: skip
         row = None
@@ -1189,14 +1217,16 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
         ratio = row["value"] / row["limit"]
         where = f"{row['train']}, {row['speed_kmh']:g} km/h, mass {row['variant']}"
         scope = f"{qualifier.rstrip(')')}; " if qualifier else ""
-        reach = f"{p['factor']:g} x {exempt:g} = {top:g} km/h"
+        upto = f"{p['factor']:g} x {exempt:g} = {top:g} km/h"
+        least = ""
         if check.scan_top_kmh < top - 1e-9:  # say what was computed
-            reach = (f"the scan's top, {check.scan_top_kmh:g} km/h (those up to {reach} were "
-                     "not scanned: give the check file a max_speed_kmh)")  # fmt: skip
+            least = "at least "
+            upto = (f"the scan's top, {check.scan_top_kmh:g} km/h (those up to {upto} were "
+                    "not scanned: give the check file max_speed_kmh)")  # fmt: skip
         out.append({**row, "verdict": "WARN", "clause": f"{EXEMPTION}; {clause}",
-                    "criterion": f"permissible speed by exemption only: {name} "
+                    "criterion": f"permissible speed by exemption only: {name} {least}"
                                  f"{ratio:.2f} x the limit ({scope}the largest within the "
-                                 f"design speeds up to {reach}: {where}; {tail})"})  # fmt: skip
+                                 f"design speeds up to {upto}: {where}; {tail})"})  # fmt: skip
     return out
 
 
