@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from wfhelpers import TEST_CONFIG, _copy_repo, smk
+from wfhelpers import REPO, TEST_CONFIG, _copy_repo, smk
 
 SLURM_CONF = Path("/etc/slurm/slurm.conf")
 MARK = "# written by trainbridge tests/test_slurm.py\n"
@@ -137,16 +137,27 @@ def _run_with_hard_timeout(cmd: list[str], cwd: Path, env: dict) -> subprocess.C
     return subprocess.CompletedProcess(cmd, proc.returncode, out, "")
 
 
+def _compared() -> list[str]:
+    """What the run is compared on: every study of the tiny config (its 17 points) and the
+    claims. The figures, tables and checks are left out (200 -> 129 s): the figures and
+    tables are local rules drawn from these files, and a check's envelope jobs are grouped
+    cluster jobs as a line's bridges are, which the line's test below runs and compares."""
+    import yaml
+
+    studies = yaml.safe_load((REPO / TEST_CONFIG).read_text())["studies"]
+    return [f"results/test/studies/{s}.nc" for s in studies] + ["results/test/tables/claims.md"]
+
+
 @pytest.mark.workflow
 def test_slurm_run_equals_local_run(cluster, tmp_path):
     (tmp_path / "local").mkdir()
     (tmp_path / "slurm").mkdir()
     local = _copy_repo(tmp_path / "local")
-    smk(local)
+    smk(local, *_compared())
     remote = _copy_repo(tmp_path / "slurm")
     env = dict(os.environ, PYTHONPATH=str(remote / "src"))
-    cmd = [sys.executable, "-m", "snakemake", "--workflow-profile", "workflow/profiles/slurm",
-           "--configfile", TEST_CONFIG]  # fmt: skip
+    cmd = [sys.executable, "-m", "snakemake", *_compared(), "--workflow-profile",
+           "workflow/profiles/slurm", "--configfile", TEST_CONFIG]  # fmt: skip
     t0 = time.perf_counter()
     proc = _run_with_hard_timeout(cmd, remote, env)
     wall = time.perf_counter() - t0
