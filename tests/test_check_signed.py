@@ -422,6 +422,18 @@ def test_a_permissible_speed_by_exemption_warns_what_the_analysis_found(tmp_path
     # the permissible speed's row names no train where note (6) sets it
     answer = checks.overall_row(rows)
     assert (answer["train"], answer["variant"]) == ("", "")
+    # a first pass's estimate is read against a share of the limit: the row says which
+    line = read_line(_line(tmp_path, "C1,1,15,simply_supported,11000,7,1,ballasted\n",
+                           method="lir", trains="[hslm-a7]", line_speed_kmh=200,
+                           target_speed_kmh=250), quiet=True)  # fmt: skip
+    rows = run_bridge(check_of(line, line.rows[0]), tmp_path / "lir", method="lir",
+                      margin=line.settings["first_pass_margin"])  # fmt: skip
+    (lir,) = [r for r in rows if r["criterion"].startswith("permissible speed by exemption")]
+    share = 1.0 - firstpass.calibrated_margins("lir")["pass"]
+    assert lir["limit"] == pytest.approx(share * 3.5) and lir["value"] > lir["limit"]
+    said = (f"{lir['value'] / lir['limit']:.2f} x the {lir['limit']:.3g} m/s² it is read "
+            f"against (LIR first pass, against {share:g} x the limit;")  # fmt: skip
+    assert said in lir["criterion"]
     # a heavy deck (40 t/m, 7 Hz, 2 %) that its analysis passes: the analysis sets the speed
     ei = (7.0 * 2 * 15.0**2 / math.pi) ** 2 * 40000.0
     heavy = _write(tmp_path / "heavy.yaml", {"name": "heavy", "length": 15.0,

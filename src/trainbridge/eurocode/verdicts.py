@@ -1217,6 +1217,8 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
         ratio = row["value"] / row["limit"]
         where = f"{row['train']}, {row['speed_kmh']:g} km/h, mass {row['variant']}"
         scope = f"{qualifier.rstrip(')')}; " if qualifier else ""
+        # an estimate's (a first pass) is read against a share of the limit: say which
+        against = f"the {row['limit']:.3g} m/s² it is read against" if qualifier else "the limit"
         upto = f"{p['factor']:g} x {exempt:g} = {top:g} km/h"
         least = ""
         if check.scan_top_kmh < top - 1e-9:  # say what was computed
@@ -1225,7 +1227,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
                     "not scanned: give the check file max_speed_kmh)")  # fmt: skip
         out.append({**row, "verdict": "WARN", "clause": f"{EXEMPTION}; {clause}",
                     "criterion": f"permissible speed by exemption only: {name} {least}"
-                                 f"{ratio:.2f} x the limit ({scope}the largest within the "
+                                 f"{ratio:.2f} x {against} ({scope}the largest within the "
                                  f"design speeds up to {upto}: {where}; {tail})"})  # fmt: skip
     return out
 
