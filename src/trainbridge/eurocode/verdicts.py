@@ -885,8 +885,8 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
     V). Each: criterion, train, variant, v_permissible_kmh (inf: every scanned speed
     passes, scan_top_kmh / factor is a lower bound; NaN: the lowest design speed fails),
     factor, and what it reads: quantity (the envelope's variable), model, limit (None: the
-    uplift's EQU). limit_scale, by: an estimate's (a first pass) against limit_scale x the limit,
-    named in the criterion."""
+    uplift's EQU) and the limit's clause. limit_scale, by: an estimate's (a first pass)
+    against limit_scale x the limit, named in the criterion."""
     annex = check.national_annex
     criteria = [
         (
@@ -895,25 +895,26 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
             "moving",
             limit_scale * annex.deck_acceleration_limit[check.track],
             annex.speed_factor,
+            DECK_CLAUSE,
         )
     ]
     if check.runs_vehicles:
         criteria.append(("car-body vertical acceleration", "car_body_acc_max",
                          check.vehicle_model, annex.comfort_levels[check.comfort_level],
-                         1.0))  # fmt: skip
+                         1.0, COMFORT_CLAUSE))  # fmt: skip
     first = next(iter(envelopes.values()), None)
     free = [j for j in range(first.sizes.get("support", 0)) if j + 1 not in
             check.anchored_supports] if first is not None else []  # fmt: skip
     if first is not None and "support_reaction_min" in first and free:
         criteria.append(("uplift (EQU)", "support_reaction_min", "moving", None,
-                         annex.speed_factor))  # fmt: skip
+                         annex.speed_factor, UPLIFT_CLAUSE))  # fmt: skip
         weight = np.asarray(own_weight(check, envelopes, True)["support_reaction"], float)
         # the other loaded tracks' Phi x alpha x LM71 (SW/0) where it lifts (Table 6.11)
         extra = _other_tracks(check)
         lifted = np.array([extra * _reaction_reference(check, first, j, "support_reaction_min")[0]
                            for j in free])  # fmt: skip
     out = []
-    for criterion, var, model, limit, factor in criteria:
+    for criterion, var, model, limit, factor, clause in criteria:
         found = []
         for (variant, train), ds in envelopes.items():
             if model not in ds.model.values:
@@ -931,13 +932,13 @@ def permissible_speeds(check: Check, envelopes, limit_scale: float = 1.0,
             found.append((v, train, variant))
             out.append({"criterion": criterion, "train": train, "variant": variant,
                         "v_permissible_kmh": v, "factor": factor, "quantity": var,
-                        "model": model, "limit": limit})  # fmt: skip
+                        "model": model, "limit": limit, "clause": clause})  # fmt: skip
         if found:
             v, train, variant = lowest_speed(found, lambda f: f[0])
             out.append({"criterion": criterion, "train": "all", "variant": "all",
                         "v_permissible_kmh": v, "factor": factor, "by_train": train,
                         "by_variant": variant, "quantity": var, "model": model,
-                        "limit": limit})  # fmt: skip
+                        "limit": limit, "clause": clause})  # fmt: skip
     return out
 
 
@@ -1176,7 +1177,10 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
     if not short:
         return []
     factor = check.national_annex.speed_factor
-    reach = f"{factor:g} x {exempt:g} = {factor * exempt:g} km/h"
+
+    def reach(speed_factor: float) -> str:  # the top design speed of the exempt speed
+        return f"{speed_factor:g} x {exempt:g} = {speed_factor * exempt:g} km/h"
+
     stands = (f"{EXEMPTION} requires no dynamic analysis up to {exempt:g} km/h, so the "
               "code's answer stands")  # fmt: skip
     if decision(check)[0] is False:  # exemption_rows read the check's own design speeds
@@ -1187,7 +1191,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
             allows = permissible_text(check, lowest["v_permissible_kmh"], lowest["factor"])
             return [{**warn_row(
                 f"permissible speed by exemption only, its design speeds scanned in part: "
-                f"those of {exempt:g} km/h reach {reach}, the scan stops at "
+                f"those of {exempt:g} km/h reach {reach(factor)}, the scan stops at "
                 f"{check.scan_top_kmh:g} km/h (the "
                 "rows 'exempt, yet the dynamic analysis fails' above say what it found "
                 f"there; the {lowest['criterion']} alone allows {allows}); {stands}: give "
@@ -1201,8 +1205,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
         allows = permissible_text(check, p["v_permissible_kmh"], p["factor"])
         tail = (f"this criterion alone allows {allows}; {stands}: read this before signing "
                 "the speed or raising the line to it")  # fmt: skip
-        clause = {"a_deck_max": DECK_CLAUSE, "car_body_acc_max": COMFORT_CLAUSE}.get(
-            p["quantity"], UPLIFT_CLAUSE)  # fmt: skip
+        clause = p["clause"]
         row = None
         if p["limit"] is not None:
             row = _worst(envelopes, p["quantity"], p["model"],
@@ -1219,7 +1222,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
         scope = f"{qualifier.rstrip(')')}; " if qualifier else ""
         # an estimate's (a first pass) is read against a share of the limit: say which
         against = f"the {row['limit']:.3g} m/s² it is read against" if qualifier else "the limit"
-        upto = f"{p['factor']:g} x {exempt:g} = {top:g} km/h"
+        upto = reach(p["factor"])
         least = ""
         if check.scan_top_kmh < top - 1e-9:  # say what was computed
             least = "at least "
