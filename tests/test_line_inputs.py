@@ -229,13 +229,14 @@ def test_the_mass_factors_are_required_unless_every_row_gives_them(tmp_path):
 
 
 def _summary_row(ident, km, verdict, permissible, bound="value", warnings=0,
-                 by="peak deck acceleration"):  # fmt: skip
+                 by="peak deck acceleration", warning_text=""):  # fmt: skip
     return {"id": ident, "chainage_km": km, "verdict": verdict, "permissible_kmh": permissible,
             "permissible_bound": bound, "permissible_by": by,
             "governing": "peak deck acceleration, ballasted track",
             "dynamic_analysis": "required", "warnings": warnings, "target_speed_kmh": 230.0,
             "margin_pct": -10.0 if verdict == "FAIL" else 10.0, "dynamic_verdict": verdict,
-            "dynamic_permissible_kmh": permissible, "input_warnings": 0}  # fmt: skip
+            "dynamic_permissible_kmh": permissible, "input_warnings": 0,
+            "warning_text": warning_text}  # fmt: skip
 
 
 def test_a_bridge_with_no_permissible_speed_allows_neither_today_nor_the_target(tmp_path):
@@ -254,6 +255,13 @@ def test_a_bridge_with_no_permissible_speed_allows_neither_today_nor_the_target(
     assert (c["allows_today"], c["allows_target"], c["no_speed"]) == (3, 1, 1)
     assert (c["passed"], c["failed"], c["with_warnings"]) == (1, 4, 1)
     assert c["speed_by_figure_6_9"] == 1  # X5: exempt up to 200 km/h, not its dynamics
+    # a WARN row of what its analysis found is counted only where the bridge has one
+    assert c["exempt_speed_warned"] == 0
+    rows[4] = _summary_row("X5", 5.0, "FAIL", 200.0, by="EN 1991-2 Figure 6.9 note (6)",
+                           warnings=2, warning_text="reversed effect: bending moment; "
+                           "permissible speed by exemption only: peak deck acceleration "
+                           "3.06 x the limit")  # fmt: skip
+    assert line_counts(line, rows)["exempt_speed_warned"] == 1
     points = permissible_points(rows, bottom=10.0)
     assert [p[0] for p in points] == ["X1", "X2", "X3", "X4", "X5"]  # every bridge is drawn
     assert points[2][2:] == (10.0, "none") and points[0][3] == "at least"
@@ -284,9 +292,16 @@ def test_a_lines_summary_has_its_warnings_simplifications_and_set_by(tmp_path):
     c = line_counts(line, out)
     assert f"{c['passed']} of {c['bridges']} bridges pass at 250 km/h" in md
     assert f"at least today's 160 km/h: {c['allows_today']} of 2" in md
-    assert "which asks for no dynamic analysis up to it (their dynamic analysis allows less: " \
-        f"a WARN row each, with what it found; read it before signing): " \
-        f"{c['speed_by_figure_6_9']}" in md  # fmt: skip
+    assert "which asks for no dynamic analysis up to it (their dynamic analysis allows less, " \
+        f"or was not run that far: information): {c['speed_by_figure_6_9']}, of them " \
+        f"{c['exempt_no_dynamic_speed']} while" in md  # fmt: skip
+    assert f"and {c['exempt_speed_warned']} with a WARN row of what their analysis found " \
+        "below that speed (read it before signing)" in md  # fmt: skip
+    assert c["exempt_speed_warned"] == sum(
+        r["permissible_by"] == "EN 1991-2 Figure 6.9 note (6)"
+        and "permissible speed by exemption only" in r["warning_text"]
+        for r in out
+    )
     assert c["speed_by_figure_6_9"] == sum(
         r["permissible_by"] == "EN 1991-2 Figure 6.9 note (6)" for r in out
     )

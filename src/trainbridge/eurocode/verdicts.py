@@ -22,6 +22,10 @@ if TYPE_CHECKING:
 
 # what sets a permissible speed where Figure 6.9 note (6) exempts the deck (rules.exempt_up_to)
 EXEMPTION = "EN 1991-2 Figure 6.9 note (6)"
+#: how the WARN rows of what an exempt deck's analysis found begin (exemption_rows: at the
+#: check's design speeds; exempt_speed_rows: below a permissible speed note (6) sets)
+EXEMPT_FAILS = "exempt, yet the dynamic analysis fails"
+EXEMPT_SPEED = "permissible speed by exemption only"
 
 
 def summary(check: Check, envelopes: dict[tuple[str, str], xr.Dataset]) -> list[dict[str, Any]]:
@@ -194,7 +198,7 @@ def exemption_rows(check: Check, rows: list[dict[str, Any]]) -> list[dict[str, A
             if p
         )
         what = r["criterion"].split(": ")[0].split(" (")[0]
-        out.append({**r, "criterion": f"exempt, yet the dynamic analysis fails: {what} "
+        out.append({**r, "criterion": f"{EXEMPT_FAILS}: {what} "
                                       f"{ratio:.2f} x the limit within the design speeds "
                                       f"({where}); {EXEMPTION} requires no dynamic analysis, "
                                       "so the code's answer stands: read this before signing",
@@ -1190,7 +1194,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
             lowest = lowest_speed(short)
             allows = permissible_text(check, lowest["v_permissible_kmh"], lowest["factor"])
             return [{**warn_row(
-                f"permissible speed by exemption only, its design speeds scanned in part: "
+                f"{EXEMPT_SPEED}, its design speeds scanned in part: "
                 f"those of {exempt:g} km/h reach {reach(factor)}, the scan stops at "
                 f"{check.scan_top_kmh:g} km/h (the "
                 "rows 'exempt, yet the dynamic analysis fails' above say what it found "
@@ -1212,7 +1216,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
                          dict(criterion="", clause=clause, limit=p["limit"],
                               unit="m s-2"), max_speed=top + 1e-9)  # fmt: skip
         if row is None:  # the uplift: what its EQU allows
-            out.append({**warn_row(f"permissible speed by exemption only: {p['criterion']} "
+            out.append({**warn_row(f"{EXEMPT_SPEED}: {p['criterion']} "
                                    f"allows less than {exempt:g} km/h ({p['by_train']}, "
                                    f"mass {p['by_variant']}; {tail})"),
                         "clause": f"{EXEMPTION}; {clause}"})  # fmt: skip
@@ -1229,7 +1233,7 @@ def exempt_speed_rows(check: Check, envelopes, speeds: list[dict[str, Any]],
             upto = (f"the scan's top, {check.scan_top_kmh:g} km/h (those up to {upto} were "
                     "not scanned: give the check file max_speed_kmh)")  # fmt: skip
         out.append({**row, "verdict": "WARN", "clause": f"{EXEMPTION}; {clause}",
-                    "criterion": f"permissible speed by exemption only: {name} {least}"
+                    "criterion": f"{EXEMPT_SPEED}: {name} {least}"
                                  f"{ratio:.2f} x {against} ({scope}the largest within the "
                                  f"design speeds up to {upto}: {where}; {tail})"})  # fmt: skip
     return out

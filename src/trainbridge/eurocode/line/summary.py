@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from trainbridge.eurocode.line.bridges import bridge_of, simplifications
 from trainbridge.eurocode.rules import STATIC_SPEED_LIMIT
-from trainbridge.eurocode.verdicts import EXEMPTION, lowest_speed
+from trainbridge.eurocode.verdicts import EXEMPT_FAILS, EXEMPT_SPEED, EXEMPTION, lowest_speed
 
 if TYPE_CHECKING:
     from trainbridge.eurocode.line.inventory import BridgeRow
@@ -125,7 +125,8 @@ def line_counts(line: Line, rows: list[dict[str, Any]]) -> dict[str, Any]:
     too): bridges, passing and failing at the target speed (and the failures by governing
     criterion), exempt by Figure 6.9 at the target speed, allowing today's line speed and
     the target speed (a bridge with no permissible speed allows neither), those whose
-    permissible speed Figure 6.9 note (6) sets, with none, with warnings."""
+    permissible speed Figure 6.9 note (6) sets (of them: with no speed by their analysis,
+    with a WARN row of what it found below that speed), with none, with warnings."""
     today, target = line.settings["line_speed_kmh"], line.settings["target_speed_kmh"]
 
     def allows(r: dict[str, Any], speed: float) -> bool:
@@ -155,12 +156,22 @@ def line_counts(line: Line, rows: list[dict[str, Any]]) -> dict[str, Any]:
             and not math.isfinite(r["dynamic_permissible_kmh"])
             for r in rows
         ),
+        # of those, the ones with a WARN row of what their analysis found below that speed
+        "exempt_speed_warned": sum(
+            r["permissible_by"].startswith(EXEMPTION) and _warned_exempt(r) for r in rows
+        ),
         "input_warned": sum(r["input_warnings"] > 0 for r in rows),
         "no_speed": sum(not math.isfinite(r["permissible_kmh"]) for r in rows),
         "with_warnings": sum(r["warnings"] > 0 for r in rows),
         "today_kmh": today,
         "target_kmh": target,
     }
+
+
+def _warned_exempt(r: dict[str, Any]) -> bool:
+    """Whether a bridge's warnings hold a WARN row of what its exempt analysis found
+    (verdicts.exemption_rows or exempt_speed_rows; `warning_text` holds their first words)."""
+    return any(w.startswith((EXEMPT_SPEED, EXEMPT_FAILS)) for w in r["warning_text"].split("; "))
 
 
 def read_line_summary(summary_csv: str | Path) -> list[dict[str, Any]]:
@@ -250,10 +261,11 @@ def line_markdown(line: Line, rows: list[dict[str, Any]], figures: bool = True) 
         f"{c['bridges']}; at least the target {target:g} km/h: {c['allows_target']}; none "
         f"(fails at the lowest speed or L / 600): {c['no_speed']}; {STATIC_SPEED_LIMIT:g} km/h "
         "set by Figure 6.9 note (6), which asks for no dynamic analysis up to it (their "
-        "dynamic analysis allows less: a WARN row each, with what it found; read it before "
-        f"signing): {c['speed_by_figure_6_9']}, of them "
-        f"{c['exempt_no_dynamic_speed']} while their own analysis allows no speed at all (it "
-        "fails at the lowest speed scanned)",
+        "dynamic analysis allows less, or was not run that far: information): "
+        f"{c['speed_by_figure_6_9']}, of them {c['exempt_no_dynamic_speed']} while their own "
+        "analysis allows no speed at all (it fails at the lowest speed scanned), and "
+        f"{c['exempt_speed_warned']} with a WARN row of what their analysis found below "
+        "that speed (read it before signing)",
         f"- bridges with warnings (WARN rows of their checks, or the inventory's): "
         f"{c['with_warnings']}: read them below; verdicts that rest on an input the "
         f"inventory warned about (marked 'on a warned input'): {c['input_warned']}",
